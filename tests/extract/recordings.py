@@ -51,7 +51,7 @@ def write_tampered(
     builder = Builder(ts, ros1=False)
     logged: list[tuple[int, str, Any]] = []
     for i, frame in enumerate(frames):
-        for key, t, msg in frame_messages(builder, frame, plan.camera, ImageOptions(), i == 0):
+        for key, t, msg in frame_messages(builder, frame, (plan.camera,), ImageOptions(), i):
             changed, when = mutate(key, msg), retime(key, i, t)
             if changed is not None and when is not None:
                 logged.append((when, key, changed))
@@ -68,8 +68,9 @@ def replace(msg: Any, **fields: Any) -> Any:
     return dataclasses.replace(msg, **fields)
 
 
-def write_json_mcap(path: Path, name: str = "test_2") -> Path:
-    """A non-ROS MCAP of the scene: JSON messages shaped like Foxglove's schemas."""
+def write_json_mcap(path: Path, name: str = "test_2", png: bool = False) -> Path:
+    """A non-ROS MCAP of the scene: JSON messages shaped like Foxglove's schemas (colour as a
+    PNG ``foxglove.CompressedImage`` with ``png``)."""
     import base64
     import json
 
@@ -89,7 +90,8 @@ def write_json_mcap(path: Path, name: str = "test_2") -> Path:
         schemas = {
             key: writer.register_schema(name=kind, encoding="jsonschema", data=b"{}")
             for key, kind in {
-                "colour": "foxglove.RawImage", "depth": "foxglove.RawImage",
+                "colour": "foxglove.CompressedImage" if png else "foxglove.RawImage",
+                "depth": "foxglove.RawImage",
                 "camera_info": "foxglove.CameraCalibration", "tf_static": "foxglove.FrameTransform",
                 "marker": "tsreg.Marker",
             }.items()
@@ -103,9 +105,10 @@ def write_json_mcap(path: Path, name: str = "test_2") -> Path:
             writer.add_message(channels[key], log_time=t, publish_time=t,
                                data=json.dumps(body).encode())  # fmt: skip
 
-        def image(pixels: Any, encoding: str) -> dict[str, Any]:
+        def image(pixels: Any, encoding: str, t: int) -> dict[str, Any]:
             raw = np.ascontiguousarray(pixels).tobytes()
-            return {"frame_id": CAMERA_FRAME, "width": pixels.shape[1], "height": pixels.shape[0],
+            return {"timestamp": {"sec": t // 10**9, "nsec": t % 10**9},
+                    "frame_id": CAMERA_FRAME, "width": pixels.shape[1], "height": pixels.shape[0],
                     "encoding": encoding, "step": len(raw) // pixels.shape[0],
                     "data": base64.b64encode(raw).decode()}  # fmt: skip
 
@@ -119,8 +122,20 @@ def write_json_mcap(path: Path, name: str = "test_2") -> Path:
             t = f.stamp_ns
             put("camera_info", t, {"width": cam.width, "height": cam.height,
                                    "K": cam.k.ravel().tolist()})  # fmt: skip
-            put("colour", t, image(f.colour, "rgb8"))
-            put("depth", t, image(np.round(f.depth * 1000).astype("<u2"), "16UC1"))
+            if png:
+                import io
+
+                from PIL import Image
+
+                buffer = io.BytesIO()
+                Image.fromarray(f.colour).save(buffer, format="PNG")
+                stamp = {"sec": t // 10**9, "nsec": t % 10**9}
+                encoded = base64.b64encode(buffer.getvalue()).decode()
+                body = {"timestamp": stamp, "frame_id": CAMERA_FRAME, "format": "png"}
+                put("colour", t, {**body, "data": encoded})
+            else:
+                put("colour", t, image(f.colour, "rgb8", t))
+            put("depth", t, image(np.round(f.depth * 1000).astype("<u2"), "16UC1", t))
             for m in f.plan.markers:
                 put("marker", t + 1_000_000, {"data": m})
         writer.finish()  # type: ignore[no-untyped-call]

@@ -138,9 +138,13 @@ def test_knotting_tangent_keeps_length_every_step(tmp_path: Path) -> None:
     # Open loop: each step starts from the previous step's predicted target.
     spaces = run("rope_knot", "train.bag", "test", tmp_path / "run")
     assert_tangent_keeps_length(spaces["tangent"])
-    # safe (reachable, no collision, every grasp made) but it does not tie the demonstrated loop
+    # safe (reachable, in limits, no collision) but the playback's rope does not tie the
+    # demonstrated loop: it ends far from the target, and the rope is not where a later step
+    # reaches for its grasp node
     report = load_model(RunFolder(tmp_path / "run").space("tangent").report, PlaybackReport)
-    assert {v.kind for v in report.violations} == {"final_shape", "forced"}
+    assert report.feasible
+    kinds = {v.kind for v in report.violations}
+    assert {"final_shape", "forced"} <= kinds <= {"final_shape", "forced", "grasp_missed"}
     assert spaces["tangent"].verdict == "fail" and spaces["tangent"].forced
     assert len(spaces["tangent"].grasp_nodes) == 4
     warp = load_model(RunFolder(tmp_path / "run").space("tangent").warp, Warp)
@@ -155,22 +159,28 @@ def test_unfolding_tangent_neither_stretches_nor_compresses(tmp_path: Path, test
     assert_tangent_keeps_length_and_passes(spaces["tangent"])
 
 
-@pytest.mark.parametrize(("test", "at_least"), [("test_rotated.bag", 0.05), ("test_narrow", 0.02)])
-def test_text_cartesian_compresses_the_rotated_and_narrower_cloth(
-    tmp_path: Path, test: str, at_least: float
-) -> None:
-    cartesian = run("cloth_unfold", "train.mcap", test, tmp_path, params=TEXT)["cartesian"]
-    assert cartesian.verdict == "fail"
-    assert cartesian.max_compression > at_least
-    assert cartesian.target_length_change < 0.0
+def test_text_cartesian_compresses_the_rotated_cloth(tmp_path: Path) -> None:
+    cartesian = run("cloth_unfold", "train.mcap", "test_rotated.bag", tmp_path, params=TEXT)
+    assert cartesian["cartesian"].verdict == "fail"
+    assert cartesian["cartesian"].max_compression > 0.05
+    assert cartesian["cartesian"].target_length_change < 0.0
 
 
-def test_authors_cartesian_does_not_keep_the_narrower_cloths_edge(tmp_path: Path) -> None:
-    # normalised, f rescales by the folded edges' sizes: here it stretches what it shortened
-    cartesian = run("cloth_unfold", "train.mcap", "test_narrow", tmp_path)["cartesian"]
-    assert cartesian.target_length_change < -0.01
+def test_text_cartesian_misses_the_length_of_the_narrower_cloth(tmp_path: Path) -> None:
+    # Whether the text's Cartesian target of the narrower cloth comes out long or short depends
+    # on a few millimetres of its extracted edge (README); that it misses the edge's length by
+    # more than the tolerance does not.
+    cartesian = run("cloth_unfold", "train.mcap", "test_narrow", tmp_path, params=TEXT)
+    assert cartesian["cartesian"].verdict == "fail"
+    assert abs(cartesian["cartesian"].target_length_change) > Cell().tolerances.compression
+
+
+def test_authors_cartesian_over_stretches_the_wider_cloth(tmp_path: Path) -> None:
+    # the paper's Fig. 7(b): normalised, f rescales the training edge by the folded edges' sizes
+    cartesian = run("cloth_unfold", "train.mcap", "test_wide", tmp_path)["cartesian"]
     assert cartesian.verdict == "fail"
-    assert cartesian.max_stretch > 0.01
+    assert cartesian.max_stretch > Cell().tolerances.stretch
+    assert cartesian.target_length_change > Cell().tolerances.stretch
 
 
 def test_report_tables_on_the_sample_straightening(tmp_path: Path) -> None:

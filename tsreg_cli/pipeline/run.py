@@ -80,10 +80,17 @@ def _quiet(stage: Stage) -> AbstractContextManager[object]:
 LoopChoice = Literal["closed", "open"]
 
 
+class ExtractConfigs(NamedTuple):
+    """A config for each recording of a pair."""
+
+    train: ExtractConfig
+    test: ExtractConfig
+
+
 class RunSettings(NamedTuple):
     """What a run is configured with besides its recordings."""
 
-    extract: ExtractConfig
+    extract: ExtractConfig | ExtractConfigs  # one for both recordings, or one each
     cell: Cell
     params: RegistrationParams
     loop: LoopChoice = "closed"  # open: ignore the test's states after the first
@@ -244,14 +251,15 @@ def _extract_inputs(
 ) -> tuple[Pair, Path]:
     """Extract every recording; the pair to warp and the training recording it comes from."""
     config, scaling = settings.extract, settings.params.scaling
+    configs = config if isinstance(config, ExtractConfigs) else ExtractConfigs(config, config)
     trained: list[_Training] = []
     for k, train in enumerate(trains, start=1):
         with stage("extract train" if len(trains) == 1 else f"extract train {k}", str(train)):
-            trained.append(_Training(train, *_extract_train(train, config)))
+            trained.append(_Training(train, *_extract_train(train, configs.train)))
             if len(trains) == 1:
                 _save_training(folder.train, trained[0], scaling)
     with stage("extract test", str(test)):
-        tested = _extract_test(test, config)
+        tested = _extract_test(test, configs.test)
         _save_states(folder.test, tested, scaling)
     chosen = trained[0]
     if len(trains) > 1:

@@ -2,7 +2,7 @@
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
-from typing import Literal
+from typing import Literal, NamedTuple
 
 import numpy as np
 
@@ -37,6 +37,11 @@ class ScenePlan:
     pinned: tuple[int, ...]
     length: float  # true length of the rope or the hemmed edge
     camera: Camera
+    more_cameras: tuple[Camera, ...] = ()  # further cameras, each with its own namespace
+
+    @property
+    def cameras(self) -> tuple[Camera, ...]:
+        return (self.camera, *self.more_cameras)
 
 
 def table_and_clutter(extra: list[Mesh]) -> Mesh:
@@ -53,7 +58,7 @@ def table_and_clutter(extra: list[Mesh]) -> Mesh:
 
 
 def _rope_step(
-    before: RopeState, after: RopeState, held_index: float, transport: int, linear: bool
+    before: RopeState, after: RopeState, held_index: float, transport: int, linear: bool = False
 ) -> list[FramePlan]:
     """One arm takes the rope at ``held_index`` (fraction of its length) and lays it anew.
 
@@ -100,17 +105,28 @@ def _observed_only(frames: Sequence[FramePlan]) -> tuple[FramePlan, ...]:
     )
 
 
-def _rope_scene(
+class RopeMoves(NamedTuple):
+    """How one arm moves a rope from each state to the next."""
+
+    held: Sequence[float]  # where the arm holds it in each step, fraction of its length
+    frames: int | Sequence[int]  # frames while the rope moves, for every step or per step
+    linear: bool = False  # carry the held point in a straight line (else along an arc)
+
+
+def rope_scene(
     description: str,
     states: list[RopeState],
-    held: list[float],
+    moves: RopeMoves,
     pinned: tuple[int, ...],
     extra: list[Mesh],
-    transport: int | Sequence[int],
     rest: int,
-    linear: bool = False,
+    cameras: tuple[Camera, ...] = (),
 ) -> ScenePlan:
-    """``transport``: frames while the rope moves, per step or for every step."""
+    """A rope laid out as ``states[0]``, then moved by one arm into each next state, holding it
+    at the point ``moves.held[k]`` of its length; at rest ``rest`` frames before each state marker.
+    ``cameras``: who records it (default: the one Kinect above the table).
+    """
+    held, transport, linear = moves
     moving = [transport] * len(held) if isinstance(transport, int) else list(transport)
     frames = rest_frames(rope_mesh(rope_centreline(states[0].xy(), 0.0, 0.0)), rest)
     for before, after, h, t in zip(states[:-1], states[1:], held, moving, strict=True):
@@ -124,7 +140,8 @@ def _rope_scene(
         tuple(rope_nodes(s.xy(), NODES) for s in states),
         pinned,
         states[0].length,
-        Camera(),
+        cameras[0] if cameras else Camera(),
+        cameras[1:],
     )
 
 
@@ -154,17 +171,21 @@ def straighten(name: str, transport: int = 8, rest: int = 2) -> ScenePlan:
     bends = np.radians(_STRAIGHT_BENDS[name])
     curved = rope_from_angles(PIN, -np.pi / 2 + bends, ROPE_LENGTH)
     if not name.startswith("train"):
-        return _rope_scene(
-            f"rope straightening, test scene {name}", [curved], [], (0,), [_clamp()], transport, 3
+        return rope_scene(
+            f"rope straightening, test scene {name}",
+            [curved],
+            RopeMoves([], transport),
+            (0,),
+            [_clamp()],
+            3,
         )
     straight = rope_from_angles(PIN, np.full(4, -np.pi / 2), ROPE_LENGTH)
-    return _rope_scene(
+    return rope_scene(
         "rope straightening, training: the right arm pulls the free end straight",
         [curved, straight],
-        [0.97],
+        RopeMoves([0.97], transport),
         (0,),
         [_clamp()],
-        transport,
         rest,
     )
 
@@ -220,11 +241,11 @@ def knot_loop() -> ScenePlan:
     played = stored_loop()
     observed = played.states[: len(LOOP_TRANSPORT) + 1]
     states = [rope_from_xy(s[:, :2], arc_length(s[:, :2])) for s in observed]
-    plan = _rope_scene(
+    plan = rope_scene(
         "rope knotting, closed-loop test scene: the rope before each step, the state the "
         "previous step (planned on the state before it) left in the playback",
-        states, list(played.held[: len(LOOP_TRANSPORT)]), (), [], LOOP_TRANSPORT, 1,
-        linear=True,
+        states, RopeMoves(list(played.held[: len(LOOP_TRANSPORT)]), LOOP_TRANSPORT, linear=True),
+        (), [], 1,
     )  # fmt: skip
     return replace(plan, frames=_observed_only(plan.frames))
 
@@ -243,15 +264,14 @@ def knot(name: str, transport: int = 8, rest: int = 2) -> ScenePlan:
             ),
             ROPE_LENGTH,
         )
-        return _rope_scene("rope knotting, test scene", [state], [], (), [], transport, 3)
+        return rope_scene("rope knotting, test scene", [state], RopeMoves([], transport), (), [], 3)
     states = [knot_state(i) for i in range(5)]
-    return _rope_scene(
+    return rope_scene(
         "rope knotting, training: an overhand knot in 4 steps",
         states,
-        _KNOT_HELD,
+        RopeMoves(_KNOT_HELD, transport),
         (),
         [],
-        transport,
         rest,
     )
 
@@ -270,12 +290,7 @@ def unfold(name: str, transport: int = 8, rest: int = 2) -> ScenePlan:
     layout = _CLOTHS[name]
     folded, flat = np.pi, 0.0
     if name != "train":
-        frames = rest_frames(layout.mesh(folded), 3)
-        states: tuple[FloatArray, ...] = (layout.edge_nodes(folded, NODES),)
-        return ScenePlan(
-            "cloth_edge", f"cloth unfolding, test scene {name}", table_and_clutter([]),
-            tuple(frames), states, (), layout.width, Camera(),
-        )  # fmt: skip
+        return cloth_test(layout, f"cloth unfolding, test scene {name}")
 
     def angle(alpha: float) -> float:
         return folded + alpha * (flat - folded)
@@ -306,3 +321,18 @@ def unfold(name: str, transport: int = 8, rest: int = 2) -> ScenePlan:
         layout.width,
         Camera(),
     )
+
+
+def cloth_test(
+    layout: ClothLayout,
+    description: str,
+    angle: float = np.pi,
+    camera: Camera = Camera(),  # noqa: B008
+) -> ScenePlan:
+    """A test scene: the cloth at rest, its corner folded over by ``angle`` (pi: flat on top)."""
+    frames = rest_frames(layout.mesh(angle), 3)
+    states: tuple[FloatArray, ...] = (layout.edge_nodes(angle, NODES),)
+    return ScenePlan(
+        "cloth_edge", description, table_and_clutter([]), tuple(frames), states, (),
+        layout.width, camera,
+    )  # fmt: skip
