@@ -49,8 +49,10 @@ def test_register_and_warp_match_golden(inputs: Path, space: str) -> None:
     )
     assert code == 0, err
     assert_golden_json(f"core/{space}.registration.json", reg.read_text())
-    rows = json.loads(reg.read_text())["correspondence"]
-    assert all(abs(sum(r) - 1.0) < 1e-9 for r in rows)
+    c = json.loads(reg.read_text())["correspondence"]
+    ptr, weights = c["indptr"], c["weights"]
+    assert len(ptr) == c["shape"][0] + 1
+    assert all(abs(sum(weights[a:b]) - 1.0) < 1e-9 for a, b in zip(ptr, ptr[1:], strict=False))
 
     out = inputs / f"{space}.warp.json"
     code, _, err = run(

@@ -111,6 +111,7 @@ def test_the_sparse_correspondence_is_the_renormalised_posterior_and_drops_what_
     assert C is not None and C.shape == (120, 90)
     full = softmax_rows(X, Z, 0.05)  # the outlier share drops out
     kept = full >= min_weight
+    kept[np.argmax(full, axis=0), np.arange(90)] = True  # each column's best stays
     rows, cols = np.nonzero(kept)
     assert np.array_equal(C.rows, rows) and np.array_equal(C.indices, cols)
     renormalised = full * kept / (full * kept).sum(axis=1, keepdims=True)
@@ -118,10 +119,13 @@ def test_the_sparse_correspondence_is_the_renormalised_posterior_and_drops_what_
     np.testing.assert_allclose(C.dense().sum(axis=1), 1.0, rtol=1e-14)
     assert C.dropped == pytest.approx(float((full * ~kept).sum(axis=1).max()), rel=1e-9, abs=1e-16)
     assert C.dropped < 90 * min_weight
+    assert (~kept).any()  # something was dropped
     few = Capture(min_weight=min_weight, max_per_row=3)
     capped = expectation(prepare_target(X), Z, 0.05, 0.3, few)
     assert capped.correspondence is not None
-    assert np.diff(capped.correspondence.indptr).max() <= 3
+    column_bests = np.bincount(np.argmax(full, axis=0), minlength=120)
+    assert np.all(np.diff(capped.correspondence.indptr) <= 3 + column_bests)
     np.testing.assert_array_equal(
         np.argmax(capped.correspondence.dense(), axis=1), np.argmax(full, axis=1)
     )
+    np.testing.assert_array_equal(np.argmax(C.dense(), axis=0), np.argmax(full, axis=0))

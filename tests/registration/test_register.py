@@ -24,9 +24,11 @@ def rotated(nodes: np.ndarray, degrees: float) -> np.ndarray:
 def test_correspondence_rows_sum_to_one_even_far_from_every_point() -> None:
     target = np.array([[0.0, 0.0], [1e6, 1e6]])
     moved = np.array([[0.0, 0.1], [0.2, 0.0], [5.0, 5.0]])
-    c = soft_correspondence(target, moved, 1e-4)
+    c = soft_correspondence(target, moved, 1e-4).dense()
     np.testing.assert_allclose(c.sum(axis=1), 1.0)
     assert np.all(np.isfinite(c))
+    # the far target goes to its nearest training point, not uniformly to all of them
+    np.testing.assert_allclose(c[1], [0.0, 0.0, 1.0], atol=1e-12)
 
 
 def test_ropes_either_side_of_180_degrees_register_as_the_same_direction() -> None:

@@ -42,11 +42,14 @@ def register_command(
             bar,
         )
     save_model(out, to_model(outcome, params))
-    sharp = float(np.mean(np.max(outcome.correspondence, axis=1)))
+    matches = outcome.matches
+    sharp = float(np.maximum.reduceat(matches.weights, matches.indptr[:-1]).mean())
     info(
         f"{space.value} registration: {outcome.iterations} iterations, "
         f"{'converged' if outcome.converged else 'NOT converged (iteration cap)'}, "
-        f"sigma2 {outcome.sigma2:.4g}, mean peak correspondence {sharp:.3f} -> {out}"
+        f"sigma2 {outcome.sigma2:.4g}, {outcome.kernel} kernel, mean peak correspondence "
+        f"{sharp:.3f} ({matches.weights.size} of {matches.shape[0] * matches.shape[1]} entries "
+        f"kept) -> {out}"
     )
 
 

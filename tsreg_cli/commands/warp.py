@@ -74,9 +74,10 @@ def warp(
     options: RegistrationOptions,
 ) -> None:
     """Warp every step of DEMO onto the TEST object; write target shapes and key frames."""
+    from tsreg_cli.arrays import nodes_array
     from tsreg_cli.fileio import load_model, save_model
     from tsreg_cli.models import Demonstration, NodeSet, Registration
-    from tsreg_cli.registration import from_model
+    from tsreg_cli.registration import check_states, from_model
     from tsreg_cli.warp import warp_demonstration, warp_summary
 
     rule = parse_anchor(anchor)
@@ -95,7 +96,11 @@ def warp(
                 ]
             )
         refuse(conflicts_with_file(options, recorded.params, registration))
-        chosen, params, reused = recorded.space, recorded.params, from_model(recorded)
+        source = str(registration)
+        check_states(
+            source, recorded, nodes_array(demonstration.steps[0].before), nodes_array(test_state)
+        )
+        chosen, params, reused = recorded.space, recorded.params, from_model(recorded, source)
     problems = []
     if chosen == "cartesian" and "anchor" in given:
         problems.append(

@@ -14,17 +14,17 @@ import numpy as np
 from tsreg_cli.arrays import FloatArray
 from tsreg_cli.cpd.lowrank import KernelFactor, pivoted_cholesky
 from tsreg_cli.cpd.memory import budget_bytes, dense_bytes, largest_dense, low_rank_bytes, mib
-from tsreg_cli.cpd.options import LOW_RANK_MIN_POINTS, MAX_AUTO_RANK, NonRigidOptions
+from tsreg_cli.cpd.options import LOW_RANK_MIN_POINTS, MAX_AUTO_RANK, KernelPath, NonRigidOptions
 from tsreg_cli.errors import CpdError
 
 IDENTITY_BOUND = 1e-16
 """The kernel counts as the identity when every row's off-diagonal sum is provably below this."""
-_REACH_EXPONENT = 40.0  # pairs farther apart than beta sqrt(2 * 40) have G < exp(-40) ~ 4e-18
+_REACH_EXPONENT = 60.0  # pairs farther apart than beta sqrt(2 * 60) have G < exp(-60) ~ 9e-27
 _MAX_NEAR_PAIRS = 8  # per point; more near pairs than this and the kernel is not the identity
 
 
 class KernelChoice(NamedTuple):
-    path: str  # "dense", "low-rank" or "identity"
+    path: KernelPath
     factor: KernelFactor | None  # the low-rank factor, for that path
     bound: float  # upper bound of |G - the kernel used|_2 (0 for dense)
 
@@ -32,8 +32,8 @@ class KernelChoice(NamedTuple):
 def identity_bound(Y: FloatArray, beta: float) -> float:
     """An upper bound of ``|G - I|_2`` for the kernel of Y (M, D), or inf when it is not small.
 
-    Gershgorin: |G - I|_2 <= max_i sum_{j != i} G_ij. Pairs closer than ``beta sqrt(80)`` along
-    the principal axis are summed exactly; every other pair has G_ij < exp(-40).
+    Gershgorin: |G - I|_2 <= max_i sum_{j != i} G_ij. Pairs closer than ``beta sqrt(120)`` along
+    the principal axis are summed exactly; every other pair has G_ij < exp(-60).
     """
     M = Y.shape[0]
     centred = Y - Y.mean(axis=0)

@@ -65,7 +65,7 @@ class Capture(NamedTuple):
 
     posterior: bool = False
     min_weight: float = 0.0  # > 0: the sparse correspondence, entries >= this share of a row
-    max_per_row: int = 0  # at most this many entries per row of it (the largest)
+    max_per_row: int = 0  # at most this many entries per row (the largest), column bests aside
 
 
 NO_CAPTURE = Capture()
@@ -106,6 +106,7 @@ def prepare_target(X: FloatArray) -> Target:
 
 
 Block = tuple[int, int, int, int]
+Picked = tuple[IntArray, IntArray, FloatArray]  # (targets, centroids, shares)
 
 
 class _Plan(NamedTuple):
@@ -181,15 +182,18 @@ class _Partial(NamedTuple):
     px1: FloatArray  # (M, D + 1) [P X, P 1], sorted centroids
     log_den: float
     far: list[IntArray]  # sorted rows left for the exact pass
-    picks: list[tuple[IntArray, IntArray, FloatArray]]  # correspondence (row, centroid, share)
+    picks: list[Picked]  # correspondence entries: shares >= min_weight of their row
+    bests: list[Picked]  # each centroid's largest share in a block, candidates
     pairs: int
 
 
-def _pick(
-    e: FloatArray, total: FloatArray, capture: Capture
-) -> tuple[IntArray, IntArray, FloatArray]:
-    """Entries of e (rows, w) that are at least min_weight of their row's total (rows,)."""
+def _pick(e: FloatArray, total: FloatArray, capture: Capture) -> tuple[Picked, Picked]:
+    """Entries of e (rows, w) that are at least min_weight of their row's total (rows,), and
+    each column's largest share (so a column's argmax survives the dropping)."""
     share = e / total[:, None]
+    top_rows = np.argmax(share, axis=0)
+    columns = np.arange(e.shape[1], dtype=np.int64)
+    best = (top_rows.astype(np.int64), columns, share[top_rows, columns])
     keep = share >= capture.min_weight
     if capture.max_per_row and e.shape[1] > capture.max_per_row:
         crowded = np.flatnonzero(keep.sum(axis=1) > capture.max_per_row)
@@ -199,7 +203,7 @@ def _pick(
             keep[crowded] = False
             keep[crowded[:, None], top] = True
     rows, cols = np.nonzero(keep)
-    return rows.astype(np.int64), cols.astype(np.int64), share[rows, cols]
+    return (rows.astype(np.int64), cols.astype(np.int64), share[rows, cols]), best
 
 
 def _run_blocks(s: _Setup, blocks: Sequence[Block]) -> _Partial:
@@ -209,7 +213,8 @@ def _run_blocks(s: _Setup, blocks: Sequence[Block]) -> _Partial:
     work = np.empty(BLOCK_ELEMENTS if blocks else 0)
     log_den, pairs = 0.0, 0
     far: list[IntArray] = []
-    picks: list[tuple[IntArray, IntArray, FloatArray]] = []
+    picks: list[Picked] = []
+    bests: list[Picked] = []
     for a, b, lo, hi in blocks:
         rows, width = b - a, hi - lo
         if width == 0:
@@ -237,11 +242,14 @@ def _run_blocks(s: _Setup, blocks: Sequence[Block]) -> _Partial:
         s.Pt1[a:b] = total * inv
         px1[lo:hi] += e.T @ (xb[:, : D + 1] * inv[:, None])
         if s.capture.min_weight > 0.0:
-            r, col, share = _pick(e[~lost], total[~lost], s.capture)
-            picks.append((a + np.flatnonzero(~lost)[r], lo + col, share))
+            kept = np.flatnonzero(~lost)
+            if kept.size:
+                (r, col, share), (br, bc, bs) = _pick(e[kept], total[kept], s.capture)
+                picks.append((a + kept[r], lo + col, share))
+                bests.append((a + kept[br], lo + bc, bs))
         if s.posterior is not None:
             s.posterior[a:b, lo:hi] = e * inv[:, None]
-    return _Partial(px1, log_den, far, picks, pairs)
+    return _Partial(px1, log_den, far, picks, bests, pairs)
 
 
 def _exact_rows(s: _Setup, rows: IntArray) -> _Partial:
@@ -258,13 +266,14 @@ def _exact_rows(s: _Setup, rows: IntArray) -> _Partial:
     scale = np.exp(top - log_den)  # 1 / den in units of the shifted exponentials
     s.Pt1[rows] = total * scale
     px1 = e.T @ (xb[:, : D + 1] * scale[:, None])
-    picks = []
+    picks, bests = [], []
     if s.capture.min_weight > 0.0:
-        r, col, share = _pick(e, total, s.capture)
+        (r, col, share), (br, bc, bs) = _pick(e, total, s.capture)
         picks.append((rows[r], col, share))
+        bests.append((rows[br], bc, bs))
     if s.posterior is not None:
         s.posterior[rows] = e * scale[:, None]
-    return _Partial(px1, float(log_den.sum()), [], picks, rows.size * M)
+    return _Partial(px1, float(log_den.sum()), [], picks, bests, rows.size * M)
 
 
 class Workers(NamedTuple):
@@ -328,6 +337,32 @@ def expectation(
     return _gather(target, setup, plan.zorder, partials, sigma2)
 
 
+def _joined(picked: list[Picked], order: IntArray, zindex: IntArray) -> Picked:
+    """Picked entries in the given orders of targets and centroids."""
+    if not picked:
+        return np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0)
+    rows = np.concatenate([order[r] for r, _, _ in picked])
+    cols = np.concatenate([zindex[c] for _, c, _ in picked])
+    return rows, cols, np.concatenate([v for _, _, v in picked])
+
+
+def _correspondence(
+    target: Target, s: _Setup, zindex: IntArray, partials: list[_Partial]
+) -> RowSparse:
+    rows, cols, shares = _joined([x for p in partials for x in p.picks], target.order, zindex)
+    br, bc, bs = _joined([x for p in partials for x in p.bests], target.order, zindex)
+    first = np.lexsort((br, -bs, bc))  # per centroid: largest share, then lowest target
+    bc_sorted = bc[first]
+    winners = first[np.r_[True, bc_sorted[1:] != bc_sorted[:-1]]] if bc.size else first
+    return assemble(
+        (target.X.shape[0], s.Zs.shape[0]),
+        np.concatenate([rows, br[winners]]),
+        np.concatenate([cols, bc[winners]]),
+        np.concatenate([shares, bs[winners]]),
+        s.capture.min_weight,
+    )
+
+
 def _gather(
     target: Target, s: _Setup, zorder: IntArray | None, partials: list[_Partial], sigma2: float
 ) -> EStats:
@@ -352,10 +387,6 @@ def _gather(
         posterior = full.T
     correspondence = None
     if s.capture.min_weight > 0.0:
-        picks = [pick for p in partials for pick in p.picks]
-        rows = np.concatenate([target.order[r] for r, _, _ in picks] or [np.empty(0, np.int64)])
-        cols = np.concatenate([zindex[c] for _, c, _ in picks] or [np.empty(0, np.int64)])
-        shares = np.concatenate([v for _, _, v in picks] or [np.empty(0)])
-        correspondence = assemble((N, M), rows, cols, shares, s.capture.min_weight)
+        correspondence = _correspondence(target, s, zindex, partials)
     pairs = sum(p.pairs for p in partials)
     return EStats(P1, Pt1, PX, float(P1.sum()), nll, posterior, correspondence, pairs)

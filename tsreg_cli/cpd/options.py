@@ -7,6 +7,7 @@ from typing import Literal
 from tsreg_cli.errors import CpdError
 
 LowRankChoice = Literal["auto", "dense", "low-rank"]
+KernelPath = Literal["dense", "low-rank", "identity"]
 
 LOW_RANK_MIN_POINTS = 300
 """``low_rank="auto"`` tries the low-rank kernel from this many moving points (M) on."""

@@ -11,6 +11,7 @@ import numpy as np
 
 from tsreg_cli.arrays import FloatArray
 from tsreg_cli.cpd.kernel import gaussian_kernel
+from tsreg_cli.cpd.options import KernelPath
 from tsreg_cli.cpd.sparse import RowSparse
 from tsreg_cli.cpd.validate import as_points
 from tsreg_cli.errors import CpdError
@@ -130,5 +131,5 @@ class NonRigidResult(NamedTuple):
     objective: tuple[float, ...]
     transform: DisplacementField
     low_rank: int  # rank of the kernel approximation used, 0 when dense or identity
-    kernel: str  # the M-step's kernel: "dense", "low-rank" or "identity" (NonRigidOptions)
+    kernel: KernelPath  # the M-step's kernel: "dense", "low-rank" or "identity" (NonRigidOptions)
     kernel_bound: float  # upper bound of |G - the kernel used|_2, working units (0: dense)

@@ -1,8 +1,10 @@
 """A row-stochastic correspondence kept sparse: the entries of each row that carry weight.
 
 CSR layout: row n's entries are ``indices[indptr[n]:indptr[n + 1]]`` (column numbers, ascending)
-with ``weights`` at the same positions. Rows are renormalised over their kept entries, so each
-sums to 1 to rounding; ``dropped`` is the largest weight a row lost before that.
+with ``weights`` at the same positions. Kept: the entries that are at least ``min_weight`` of
+their row, and each column's largest entry (a training node no test node is near still has its
+best match). Rows are renormalised over their kept entries, so each sums to 1 to rounding;
+``dropped`` is the largest weight a row lost before that.
 """
 
 from typing import NamedTuple
@@ -13,7 +15,8 @@ from tsreg_cli.arrays import FloatArray, IntArray
 
 
 class RowSparse(NamedTuple):
-    """An (N, M) matrix with rows summing to 1, only entries >= ``min_weight`` stored."""
+    """An (N, M) matrix with rows summing to 1: the entries >= ``min_weight`` of their row, and
+    each column's largest entry (so argmax over rows or over columns is that of the full one)."""
 
     shape: tuple[int, int]
     indptr: IntArray  # (N + 1,) start of each row in indices / weights
@@ -53,10 +56,14 @@ def assemble(
 ) -> RowSparse:
     """RowSparse from unsorted (row, column, value) triples, each row renormalised to sum 1.
 
-    values : (nnz,) shares of their rows (each row's full sum is 1 before dropping).
+    values : (nnz,) shares of their rows (each row's full sum is 1 before dropping); a triple
+    given twice counts once.
     """
     order = np.lexsort((cols, rows))
     rows, cols, values = rows[order], cols[order], values[order]
+    if rows.size:
+        first = np.r_[True, (rows[1:] != rows[:-1]) | (cols[1:] != cols[:-1])]
+        rows, cols, values = rows[first], cols[first], values[first]
     counts = np.bincount(rows, minlength=shape[0])
     indptr = np.zeros(shape[0] + 1, dtype=np.int64)
     np.cumsum(counts, out=indptr[1:])

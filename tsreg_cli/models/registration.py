@@ -2,6 +2,7 @@
 
 from typing import Literal
 
+import numpy as np
 from pydantic import Field, model_validator
 
 from tsreg_cli.models.base import TsregModel
@@ -9,6 +10,7 @@ from tsreg_cli.models.tangent import TangentScaling
 
 Space = Literal["tangent", "cartesian"]
 Correspondence = Literal["posterior", "annealed", "tsm-rpm"]
+Kernel = Literal["dense", "low-rank", "identity"]
 
 
 class RegistrationParams(TsregModel):
@@ -48,8 +50,11 @@ class NonRigidField(TsregModel):
     """A fitted CPD displacement field f(p) = p + G(p, basis) W, in the registration's units."""
 
     beta: float = Field(gt=0)
-    basis: list[list[float]] = Field(description="(M, D) kernel centres, normalised units")
-    coefficients: list[list[float]] = Field(description="(M, D) W")
+    basis: list[list[float]] = Field(
+        description="(B, D) kernel centres, normalised units: every training point for a dense "
+        "or identity kernel, the pivots of the low-rank factor otherwise"
+    )
+    coefficients: list[list[float]] = Field(description="(B, D) W")
     source_mean: list[float] = Field(description="(D,) subtracted before the field")
     target_mean: list[float] = Field(description="(D,) added after the field")
     scale: float = Field(gt=0, description="normalisation scale (1 when not normalised)")
@@ -60,10 +65,64 @@ class NonRigidField(TsregModel):
         rows = {len(r) for r in self.basis} | {len(r) for r in self.coefficients}
         if len(self.basis) != len(self.coefficients) or rows != {d} or len(self.target_mean) != d:
             raise ValueError(
-                f"basis and coefficients must both be (M, {d}) with M equal, and target_mean "
+                f"basis and coefficients must both be (B, {d}) with B equal, and target_mean "
                 f"({len(self.target_mean)},) must match source_mean ({d},)"
             )
         return self
+
+
+ROW_SUM_TOLERANCE = 1e-9
+
+
+class SparseCorrespondence(TsregModel):
+    """The N_test x M_train correspondence C, row by row (CSR), only entries that carry weight.
+
+    Row n (a test node) holds the training nodes ``indices[indptr[n]:indptr[n + 1]]`` with
+    ``weights`` at the same positions: the CPD posterior p(m | x_n) of the final registration,
+    renormalised over the training nodes (the outlier share drops out); entries below
+    ``min_weight`` of their row were dropped and the rest renormalised, so each row sums to 1.
+    Every other entry of C is 0.
+    """
+
+    shape: tuple[int, int] = Field(description="(N_test, M_train)")
+    min_weight: float = Field(ge=0, lt=1, description="entries below this share were dropped")
+    dropped: float = Field(
+        ge=0, le=1, description="the largest share of one row dropped (before renormalising)"
+    )
+    indptr: list[int] = Field(description="(N + 1,) start of each row in indices and weights")
+    indices: list[int] = Field(description="(nnz,) training node of each entry, ascending per row")
+    weights: list[float] = Field(description="(nnz,) C[n, m], in (0, 1]")
+
+    @model_validator(mode="after")
+    def _csr_consistent(self) -> "SparseCorrespondence":
+        n, m = self.shape
+        ptr = np.asarray(self.indptr, dtype=np.int64)
+        if n < 1 or m < 1 or ptr.shape != (n + 1,) or ptr[0] != 0:
+            raise ValueError(f"indptr must hold N + 1 = {n + 1} offsets starting at 0")
+        counts = np.diff(ptr)
+        if np.any(counts < 1) or ptr[-1] != len(self.indices) or len(self.weights) != ptr[-1]:
+            raise ValueError(
+                "every row needs at least one entry and indptr must end at the number of "
+                f"indices ({len(self.indices)}) and weights ({len(self.weights)})"
+            )
+        idx = np.asarray(self.indices, dtype=np.int64)
+        if idx.size and (idx.min() < 0 or idx.max() >= m):
+            raise ValueError(f"indices must be training nodes 0 .. {m - 1}")
+        weights = np.asarray(self.weights, dtype=np.float64)
+        if np.any(weights <= 0.0) or np.any(weights > 1.0):
+            raise ValueError("weights must be in (0, 1]")
+        sums = np.add.reduceat(weights, ptr[:-1])
+        worst = int(np.argmax(np.abs(sums - 1.0)))
+        if abs(sums[worst] - 1.0) > ROW_SUM_TOLERANCE:
+            raise ValueError(f"row {worst} sums to {sums[worst]!r}, not 1")
+        return self
+
+
+class StateDigests(TsregModel):
+    """SHA-256 of the nodes registered (float64, little-endian, row-major), to recognise them."""
+
+    train_sha256: str = Field(pattern=r"^[0-9a-f]{64}$", description="the training state's nodes")
+    test_sha256: str = Field(pattern=r"^[0-9a-f]{64}$", description="the test state's nodes")
 
 
 class Registration(TsregModel):
@@ -74,16 +133,28 @@ class Registration(TsregModel):
     iterations: int = Field(ge=0)
     converged: bool
     sigma2: float = Field(ge=0)
-    correspondence: list[list[float]] = Field(description="N_test x M_train, each row sums to 1")
-    transformed: list[list[float]] = Field(description="(M, D) training points moved by f")
-    field: NonRigidField | None = Field(None, description="the fitted field (cartesian space)")
+    kernel: Kernel = Field(
+        "dense", description="the M-step's kernel (RegistrationParams.low_rank chose it)"
+    )
+    correspondence: SparseCorrespondence
+    moving: list[list[float]] = Field(
+        description="(M, D) training points as registered (tangent points or nodes)"
+    )
+    transformed: list[list[float]] = Field(description="(M, D) the training points moved by f")
+    field: NonRigidField = Field(description="the fitted map f, in the registered space's units")
+    states: StateDigests | None = Field(
+        None, description="the states registered, when known: warp refuses other states"
+    )
 
     @model_validator(mode="after")
-    def _rows_stochastic(self) -> "Registration":
-        widths = {len(r) for r in self.correspondence}
-        if len(widths) != 1:
-            raise ValueError(f"correspondence rows have different lengths {sorted(widths)}")
-        for i, row in enumerate(self.correspondence):
-            if any(v < 0 for v in row) or abs(sum(row) - 1.0) > 1e-6:
-                raise ValueError(f"correspondence row {i} must be non-negative and sum to 1")
+    def _shapes_agree(self) -> "Registration":
+        m = len(self.moving)
+        d = len(self.field.source_mean)
+        if len(self.transformed) != m or {len(r) for r in (*self.moving, *self.transformed)} != {d}:
+            raise ValueError(f"moving and transformed must both be (M, {d}), with M equal")
+        if self.correspondence.shape[1] != m:
+            raise ValueError(
+                f"correspondence has {self.correspondence.shape[1]} training columns, "
+                f"moving has {m} points"
+            )
         return self

@@ -2,45 +2,83 @@
 
 The training state is the moving set (M nodes), the test state the fixed one (N nodes). The
 correspondence ``C`` (N, M) says how much test node n corresponds to training node m; each row
-sums to 1. It is the CPD posterior p(m | x_n) of the final registration, renormalised over the
-training nodes (the outlier share drops out), computed in the log domain so that a test node
-far from every training node still gets a well-defined row.
+sums to 1. It is the CPD posterior p(m | x_n) of the final E-step, renormalised over the
+training nodes (the outlier share drops out), kept sparse: entries below MIN_WEIGHT of their row
+are dropped (a row loses at most M * MIN_WEIGHT, 1e-8 at 10,000 nodes) and at most MAX_PER_ROW
+kept per row. A test node far from every training node still gets its exact row (the E-step
+recomputes such rows shifted by their largest exponent).
 """
 
+import hashlib
 from typing import NamedTuple
 
 import numpy as np
-from scipy.special import softmax
 
 from tsreg_cli.arrays import FloatArray
 from tsreg_cli.cpd import EmOptions, NonRigidOptions, Progress, register_nonrigid
 from tsreg_cli.cpd.em import no_progress
+from tsreg_cli.cpd.estep import Capture, expectation, prepare_target
 from tsreg_cli.cpd.result import DisplacementField
+from tsreg_cli.cpd.sparse import RowSparse
 from tsreg_cli.errors import CpdError, RegistrationError
-from tsreg_cli.models.registration import RegistrationParams, Space
+from tsreg_cli.models.registration import Kernel, RegistrationParams, Space
 from tsreg_cli.tangent.curve import check_nodes, tangent_points, to_tangent
+
+MIN_WEIGHT = 1e-12
+MAX_PER_ROW = 512
+
+
+class NodeDigests(NamedTuple):
+    train: str  # SHA-256 hex of the training nodes (float64, row-major)
+    test: str
 
 
 class RegistrationOutcome(NamedTuple):
     space: Space
-    correspondence: FloatArray  # (N, M), rows sum to 1
+    matches: RowSparse  # (N, M) the correspondence, sparse; see ``correspondence``
+    moving: FloatArray  # (M, D) training points as registered, the space's units
     transformed: FloatArray  # (M, D) training points moved onto the test state
     sigma2: float
     iterations: int
     converged: bool
     objective: tuple[float, ...]
     field: DisplacementField  # the fitted map, in the registered space's units
+    kernel: Kernel = "dense"  # the CPD M-step's kernel: dense, low-rank or identity
+    states: NodeDigests | None = None  # the nodes registered, when known
+
+    @property
+    def correspondence(self) -> FloatArray:
+        """The (N, M) correspondence as a dense array (built on each access: O(N M) memory)."""
+        return self.matches.dense()
 
 
-def soft_correspondence(target: FloatArray, moved: FloatArray, sigma2: float) -> FloatArray:
-    """Row-stochastic (N, M) correspondence of target (N, D) to moved (M, D) at variance sigma2."""
-    sq = (
-        np.sum(target * target, axis=1)[:, None]
-        + np.sum(moved * moved, axis=1)[None, :]
-        - 2.0 * target @ moved.T
-    )  # (N, M), without the (N, M, D) difference tensor
-    np.maximum(sq, 0.0, out=sq)
-    return np.asarray(softmax(-sq / (2.0 * max(sigma2, 1e-300)), axis=1), dtype=np.float64)
+def state_digests(train_nodes: FloatArray, test_nodes: FloatArray) -> NodeDigests:
+    """SHA-256 of both states' nodes as float64 little-endian row-major bytes."""
+
+    def digest(nodes: FloatArray) -> str:
+        data = np.ascontiguousarray(nodes, dtype="<f8")
+        return hashlib.sha256(data.tobytes()).hexdigest()
+
+    return NodeDigests(digest(train_nodes), digest(test_nodes))
+
+
+def soft_correspondence(
+    target: FloatArray, moved: FloatArray, sigma2: float, min_weight: float = MIN_WEIGHT
+) -> RowSparse:
+    """Row-stochastic (N, M) correspondence of target (N, D) to moved (M, D) at variance sigma2.
+
+    The same blocked E-step as CPD's, so a registration's correspondence equals this of its
+    result; entries below ``min_weight`` of their row are dropped and the rows renormalised.
+    """
+    stats = expectation(
+        prepare_target(target),
+        moved,
+        max(sigma2, 1e-300),
+        0.0,
+        Capture(min_weight=min_weight, max_per_row=MAX_PER_ROW),
+    )
+    assert stats.correspondence is not None
+    return stats.correspondence
 
 
 def aligned_turns(angles: FloatArray, reference: FloatArray) -> FloatArray:
@@ -56,19 +94,17 @@ def aligned_turns(angles: FloatArray, reference: FloatArray) -> FloatArray:
 
 
 def _em_options(params: RegistrationParams, anneal: bool) -> EmOptions:
-    if anneal:
-        # Annealing from a wide sigma2 only sharpens the right assignment when the two sets
-        # are registered on a common scale: measured in the bend study (README).
-        return EmOptions(
-            w=params.w,
-            max_iter=params.max_iter,
-            tol=params.tol,
-            normalize=True,
-            anneal_rate=params.anneal_rate,
-            sigma2_floor=params.sigma2_floor,
-        )
+    # Annealing from a wide sigma2 only sharpens the right assignment when the two sets are
+    # registered on a common scale: measured in the bend study (README).
     return EmOptions(
-        w=params.w, max_iter=params.max_iter, tol=params.tol, normalize=params.normalize
+        w=params.w,
+        max_iter=params.max_iter,
+        tol=params.tol,
+        normalize=True if anneal else params.normalize,
+        anneal_rate=params.anneal_rate if anneal else 1.0,
+        sigma2_floor=params.sigma2_floor if anneal else 0.0,
+        correspondence_min_weight=MIN_WEIGHT,
+        correspondence_max_per_row=MAX_PER_ROW,
     )
 
 
@@ -91,15 +127,18 @@ def _cpd(
         )
     except CpdError as exc:
         raise RegistrationError(f"{space}-space registration: {exc}") from None
+    assert result.correspondence is not None  # asked for by _em_options
     return RegistrationOutcome(
         space=space,
-        correspondence=soft_correspondence(target, result.transformed, result.sigma2),
+        matches=result.correspondence,
+        moving=np.asarray(moving, dtype=np.float64),
         transformed=result.transformed,
         sigma2=result.sigma2,
         iterations=result.iterations,
         converged=result.converged,
         objective=result.objective,
         field=result.transform,
+        kernel=result.kernel,
     )
 
 
@@ -151,5 +190,7 @@ def register_states(
     progress : called as ``progress(iteration, max_iter)`` after every EM iteration.
     """
     if space == "tangent":
-        return register_tangent(train_nodes, test_nodes, params, progress)
-    return register_cartesian(train_nodes, test_nodes, params, progress)
+        outcome = register_tangent(train_nodes, test_nodes, params, progress)
+    else:
+        outcome = register_cartesian(train_nodes, test_nodes, params, progress)
+    return outcome._replace(states=state_digests(train_nodes, test_nodes))
