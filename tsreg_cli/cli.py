@@ -14,6 +14,9 @@ import typer
 # Export OPENBLAS_NUM_THREADS / OMP_NUM_THREADS to choose otherwise.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
+# tsreg uses no pydantic plugins; looking for them scans every installed package's entry points
+# (15 ms of each command's start-up). Export PYDANTIC_DISABLE_PLUGINS= (empty) to load them.
+os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 
 # `tsreg --help` lists the commands in this order, one help panel per group: the stages in
 # pipeline order, then what runs and compares whole experiments, then the tools. Each module

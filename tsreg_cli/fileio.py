@@ -14,7 +14,6 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, TypeVar
 
-import yaml
 from pydantic import BaseModel, ValidationError
 
 from tsreg_cli.errors import InputFileError, OutputFileError
@@ -47,6 +46,8 @@ def _read_data(path: Path) -> Any:
     except (OSError, UnicodeDecodeError) as exc:
         raise InputFileError(f"{path}: cannot read: {exc}") from None
     if path.suffix.lower() in {".yaml", ".yml"}:
+        import yaml  # only YAML files pay for it (12 ms of a command's start-up)
+
         try:
             return yaml.safe_load(text)
         except yaml.YAMLError as exc:

@@ -30,14 +30,16 @@ clamp's uniform row.
 import itertools
 import math
 from collections.abc import Sequence
-from concurrent.futures import Executor
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from tsreg_cli.arrays import FloatArray, IntArray
 from tsreg_cli.cpd.kernel import MIN_EXPONENT
 from tsreg_cli.cpd.sparse import RowSparse, assemble
+
+if TYPE_CHECKING:
+    from concurrent.futures import Executor
 
 BLOCK_ELEMENTS = 1 << 17  # exponents per block: 1 MiB, in the L2 cache of one core
 CHUNK_ROWS = 16  # targets per window when windows are planned
@@ -279,7 +281,7 @@ def _exact_rows(s: _Setup, rows: IntArray) -> _Partial:
 class Workers(NamedTuple):
     """Threads an E-step may share its blocks among."""
 
-    pool: Executor
+    pool: "Executor"
     threads: int
 
 

@@ -1,32 +1,78 @@
-"""Every file tsreg reads or writes, as pydantic models; `schemas/` is generated from these."""
+"""Every file tsreg reads or writes, as pydantic models; `schemas/` is generated from these.
 
-from tsreg_cli.models.base import TsregModel, Vec3
-from tsreg_cli.models.batch import BatchManifest
-from tsreg_cli.models.cell import Cell
-from tsreg_cli.models.extract_config import ExtractConfig
-from tsreg_cli.models.nodes import Demonstration, KeyFrame, NodeSet, Step
-from tsreg_cli.models.recording import RecordingTruth
-from tsreg_cli.models.registration import NonRigidField, Registration, RegistrationParams
-from tsreg_cli.models.report import PlanManifest, PlaybackReport
-from tsreg_cli.models.run import RunSummary, SpaceSummary
-from tsreg_cli.models.tangent import TangentScaling, TangentSet
-from tsreg_cli.models.warp import Warp, WarpStep
+The names below are imported on first use (PEP 562): building a pydantic model costs a few
+milliseconds, and a command should pay only for the files it reads and writes.
+"""
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from tsreg_cli.models.base import TsregModel, Vec3
+    from tsreg_cli.models.batch import BatchManifest
+    from tsreg_cli.models.cell import Cell
+    from tsreg_cli.models.extract_config import ExtractConfig
+    from tsreg_cli.models.nodes import Demonstration, KeyFrame, NodeSet, Step
+    from tsreg_cli.models.recording import RecordingTruth
+    from tsreg_cli.models.registration import NonRigidField, Registration, RegistrationParams
+    from tsreg_cli.models.report import PlanManifest, PlaybackReport
+    from tsreg_cli.models.run import RunSummary, SpaceSummary
+    from tsreg_cli.models.tangent import TangentScaling, TangentSet
+    from tsreg_cli.models.warp import Warp, WarpStep
+
+    FILE_MODELS: dict[str, type[TsregModel]]
+
+_HOMES = {
+    "TsregModel": "base",
+    "Vec3": "base",
+    "BatchManifest": "batch",
+    "Cell": "cell",
+    "ExtractConfig": "extract_config",
+    "Demonstration": "nodes",
+    "KeyFrame": "nodes",
+    "NodeSet": "nodes",
+    "Step": "nodes",
+    "RecordingTruth": "recording",
+    "NonRigidField": "registration",
+    "Registration": "registration",
+    "RegistrationParams": "registration",
+    "PlanManifest": "report",
+    "PlaybackReport": "report",
+    "RunSummary": "run",
+    "SpaceSummary": "run",
+    "TangentScaling": "tangent",
+    "TangentSet": "tangent",
+    "Warp": "warp",
+    "WarpStep": "warp",
+}
 
 # Top-level file models, by the schema file name each is exported as.
-FILE_MODELS: dict[str, type[TsregModel]] = {
-    "NodeSet": NodeSet,
-    "Demonstration": Demonstration,
-    "TangentSet": TangentSet,
-    "Registration": Registration,
-    "Warp": Warp,
-    "Cell": Cell,
-    "PlanManifest": PlanManifest,
-    "PlaybackReport": PlaybackReport,
-    "RunSummary": RunSummary,
-    "ExtractConfig": ExtractConfig,
-    "RecordingTruth": RecordingTruth,
-    "BatchManifest": BatchManifest,
-}
+_FILE_MODEL_NAMES = (
+    "NodeSet",
+    "Demonstration",
+    "TangentSet",
+    "Registration",
+    "Warp",
+    "Cell",
+    "PlanManifest",
+    "PlaybackReport",
+    "RunSummary",
+    "ExtractConfig",
+    "RecordingTruth",
+    "BatchManifest",
+)
+
+
+def __getattr__(name: str) -> Any:
+    if name == "FILE_MODELS":
+        return {n: __getattr__(n) for n in _FILE_MODEL_NAMES}
+    if name not in _HOMES:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    module = importlib.import_module(f"{__name__}.{_HOMES[name]}")
+    value = getattr(module, name)
+    globals()[name] = value
+    return value
+
 
 __all__ = [
     "FILE_MODELS",
