@@ -119,10 +119,11 @@ def register_nonrigid(
     kernel = choose_kernel(Yw, nonrigid, budget)
     factor = kernel.factor
     step, initial = _m_step(kernel, Yw, nonrigid)
+    sigma2 = start_sigma2(frame.X, Yw, options, norm.scale)
     run = run_em(
         frame.X,
         Yw,
-        sigma2=start_sigma2(frame.X, Yw, options, norm.scale),
+        sigma2=sigma2,
         sigma2_floor=options.sigma2_floor / norm.scale**2,
         options=options,
         initial=initial,
@@ -147,6 +148,7 @@ def register_nonrigid(
         converged=run.converged,
         objective=run.objective,
         transform=field,
+        sigma2_start=sigma2 * norm.scale**2,
         low_rank=rank,
         kernel=kernel.path,
         kernel_bound=kernel.bound,

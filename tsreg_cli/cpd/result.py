@@ -130,6 +130,7 @@ class NonRigidResult(NamedTuple):
     converged: bool
     objective: tuple[float, ...]
     transform: DisplacementField
+    sigma2_start: float  # the initial sigma2, input units squared
     low_rank: int  # rank of the kernel approximation used, 0 when dense or identity
     kernel: KernelPath  # the M-step's kernel: "dense", "low-rank" or "identity" (NonRigidOptions)
     kernel_bound: float  # upper bound of |G - the kernel used|_2, working units (0: dense)

@@ -18,7 +18,7 @@ from tsreg_cli.arrays import FloatArray
 from tsreg_cli.cpd import EmOptions, NonRigidOptions, Progress, register_nonrigid
 from tsreg_cli.cpd.em import no_progress
 from tsreg_cli.cpd.estep import Capture, expectation, prepare_target
-from tsreg_cli.cpd.result import DisplacementField
+from tsreg_cli.cpd.result import DisplacementField, NonRigidResult
 from tsreg_cli.cpd.sparse import RowSparse
 from tsreg_cli.errors import CpdError, RegistrationError
 from tsreg_cli.models.registration import Kernel, RegistrationParams, Space
@@ -108,6 +108,33 @@ def _em_options(params: RegistrationParams, anneal: bool) -> EmOptions:
     )
 
 
+STALLED_SHARE = 0.5
+"""A registration that stops by its tolerance within two iterations with sigma2 still above this
+share of its start never tightened: the objective moved too little to measure (sets of very
+different extent or hardly overlapping), and its correspondence is the initial, blurred one."""
+
+
+def _refuse_stalled(
+    space: Space,
+    result: NonRigidResult,
+    target: FloatArray,
+    moving: FloatArray,
+    params: RegistrationParams,
+) -> None:
+    share = result.sigma2 / result.sigma2_start if result.sigma2_start > 0 else 0.0
+    if not (result.converged and result.iterations <= 2 and share > STALLED_SHARE):
+        return
+    objective = result.objective
+    change = abs(objective[-1] - objective[-2]) / max(abs(objective[-1]), 1e-300)
+    raise RegistrationError(
+        f"{space}-space registration stalled: it stopped after {result.iterations} "
+        f"iteration(s) because the objective changed by only {change:.1e} (tol {params.tol:g}) "
+        f"while sigma2 is still {share:.0%} of its start ({result.sigma2:.3g}); the training "
+        f"points span {float(np.ptp(moving, axis=0).max()):.4g} and the test points "
+        f"{float(np.ptp(target, axis=0).max()):.4g} units, so they hardly overlap"
+    )
+
+
 def _cpd(
     space: Space,
     target: FloatArray,
@@ -128,6 +155,7 @@ def _cpd(
     except CpdError as exc:
         raise RegistrationError(f"{space}-space registration: {exc}") from None
     assert result.correspondence is not None  # asked for by _em_options
+    _refuse_stalled(space, result, target, moving, params)
     return RegistrationOutcome(
         space=space,
         matches=result.correspondence,
