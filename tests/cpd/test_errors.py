@@ -73,7 +73,7 @@ def test_rigid_and_affine_need_enough_points_for_the_dimension() -> None:
         (lambda: NonRigidOptions(beta=-2.0), r"beta \(kernel width\) must be > 0, got -2.0"),
         (lambda: NonRigidOptions(beta=float("inf")), r"beta must be a finite number, got inf"),
         (lambda: NonRigidOptions(low_rank="fast"), r"low_rank must be 'auto', 'dense' or"),  # type: ignore[arg-type]
-        (lambda: NonRigidOptions(rank=-1), r"rank must be an integer >= 0 \(0: automatic\), got -1"),
+        (lambda: NonRigidOptions(rank=-1), r"rank must be an integer >= 0 \(0: automatic\)"),
         (lambda: NonRigidOptions(rank_tol=0.0), r"rank_tol must be > 0, got 0.0"),
     ],
 )

@@ -108,10 +108,10 @@ def _em_options(params: RegistrationParams, anneal: bool) -> EmOptions:
     )
 
 
-STALLED_SHARE = 0.5
-"""A registration that stops by its tolerance within two iterations with sigma2 still above this
+STALLED_SHARE = 0.9
+"""A registration that stops by its tolerance after one iteration with sigma2 still above this
 share of its start never tightened: the objective moved too little to measure (sets of very
-different extent or hardly overlapping), and its correspondence is the initial, blurred one."""
+different extent, or hardly overlapping), and its correspondence is the initial, blurred one."""
 
 
 def _refuse_stalled(
@@ -122,13 +122,13 @@ def _refuse_stalled(
     params: RegistrationParams,
 ) -> None:
     share = result.sigma2 / result.sigma2_start if result.sigma2_start > 0 else 0.0
-    if not (result.converged and result.iterations <= 2 and share > STALLED_SHARE):
+    if not (result.converged and result.iterations == 1 and share > STALLED_SHARE):
         return
     objective = result.objective
     change = abs(objective[-1] - objective[-2]) / max(abs(objective[-1]), 1e-300)
     raise RegistrationError(
-        f"{space}-space registration stalled: it stopped after {result.iterations} "
-        f"iteration(s) because the objective changed by only {change:.1e} (tol {params.tol:g}) "
+        f"{space}-space registration stalled: it stopped after one iteration because the "
+        f"objective changed by only {change:.1e} (tol {params.tol:g}) "
         f"while sigma2 is still {share:.0%} of its start ({result.sigma2:.3g}); the training "
         f"points span {float(np.ptp(moving, axis=0).max()):.4g} and the test points "
         f"{float(np.ptp(target, axis=0).max()):.4g} units, so they hardly overlap"
