@@ -1,5 +1,6 @@
 """`tsreg tangent`, `register`, `warp` and `demo` end to end: golden files and error paths."""
 
+import itertools
 import json
 from pathlib import Path
 
@@ -52,7 +53,7 @@ def test_register_and_warp_match_golden(inputs: Path, space: str) -> None:
     c = json.loads(reg.read_text())["correspondence"]
     ptr, weights = c["indptr"], c["weights"]
     assert len(ptr) == c["shape"][0] + 1
-    assert all(abs(sum(weights[a:b]) - 1.0) < 1e-9 for a, b in zip(ptr, ptr[1:], strict=False))
+    assert all(abs(sum(weights[a:b]) - 1.0) < 1e-9 for a, b in itertools.pairwise(ptr))
 
     out = inputs / f"{space}.warp.json"
     code, _, err = run(
