@@ -1,205 +1,234 @@
-"""Non-rigid CPD: tsreg_cli.cpd against pycpd 2.0.0, measured in the same run.
+"""`tsreg register` against a bare pycpd process: whole processes, measured in the same run.
 
-Run: ``.venv/bin/python benchmarks/bench_cpd.py [--quick]`` (``make bench`` sets one BLAS thread;
-so does this script when the variables are unset). For each problem it prints both wall times
-(best of a few runs for small problems), the ratio, both registration errors (mean distance of
-the transformed points to their ground-truth positions), and both peak memories (tracemalloc:
-Python and numpy allocations, a separate run from the timed ones). Both libraries get the same
-inputs and parameters and stop by their own rules (pycpd: |d sigma2| < 1e-3; ours: relative
-objective change < 1e-5). Where pycpd would take minutes, its time is estimated as its set-up
-time plus its measured time per iteration times the iterations our run needed, and both are also
-run for the same few iterations to show they compute the same thing there.
+Run: ``.venv/bin/python benchmarks/bench_cpd.py [--quick] [--runs R]`` (``make bench`` runs it).
+
+What is compared, for each problem and for one BLAS thread and two (OPENBLAS_NUM_THREADS and
+OMP_NUM_THREADS exported to both processes):
+
+- the whole process a user waits for: ``tsreg register TRAIN TEST --space S --out F`` against
+  ``python benchmarks/pycpd_process.py`` (json, numpy and pycpd 2.0.0 only, the same point sets
+  and lam / beta / w), started the same way;
+- at a fixed iteration count: tsreg first runs to its own convergence, then both run exactly
+  that many iterations (tsreg ``--max-iter K --tol 1e-300``, pycpd ``tolerance=0``); at 5,000
+  nodes both run 5 iterations (pycpd needs ~10 s per iteration there), unless ``--full``;
+- at equal ground-truth error: the mean distance of each process's moved training points to
+  where they truly belong is printed for both (Cartesian problems), and for the tangent
+  problem, whose truth is not known, the largest difference between the two results;
+- wall and CPU time (user + system of the child, ``os.wait4``) and peak RSS of each whole
+  process; runs alternate tsreg, pycpd, tsreg, ... and the table gives the min and the median.
+
+The machine's load average is printed with every problem: other work on the same cores slows
+both processes, so compare the ratios, which are measured side by side.
 """
 
-import os
-
-os.environ.setdefault("OMP_NUM_THREADS", "1")
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-
 import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
 import time
-import tracemalloc
-from collections.abc import Callable
+from collections.abc import Sequence
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
-import pycpd
 
-from tsreg_cli.cpd import EmOptions, NonRigidOptions, register_nonrigid
-
-FloatArray = np.ndarray
+HERE = Path(__file__).resolve().parent
+TSREG = Path(sys.executable).parent / "tsreg"
+PYCPD = HERE / "pycpd_process.py"
+LAM, BETA, W = 10.0, 1.0, 0.0  # tsreg's defaults (the paper's), given to pycpd as well
 
 
 class Problem(NamedTuple):
     name: str
-    X: FloatArray  # (N, D) target, shuffled
-    Y: FloatArray  # (M, D) moving set
-    truth: FloatArray  # (M, D) where each moving point belongs
-    lam: float
-    beta: float
-    w: float
-    estimate_pycpd: bool  # pycpd too slow to run to convergence
+    space: str
+    train: np.ndarray  # (M, 3) metres
+    test: np.ndarray  # (N, 3) metres
+    truth: np.ndarray | None  # (M, 3) where each training node belongs; None: unknown
+    fixed: int  # iterations for both at a fixed count; 0: tsreg's own count
+    pycpd: bool  # whether the baseline is run at all
 
 
-def tangent_problem(n: int, rng: np.random.Generator) -> Problem:
-    """The paper's tangent space: (node index * 10, angle in degrees); lam 10, beta 1, w 0."""
-    s = np.linspace(0.0, 1.0, n)
-    train = 40.0 * np.sin(np.pi * s) + 10.0 * s
-    test = 25.0 * np.sin(1.5 * np.pi * s) - 5.0 * s
-    index = 10.0 * np.arange(n)
-    Y = np.column_stack([index, train])
-    truth = np.column_stack([index, test])
-    X = truth + rng.normal(0.0, 0.5, truth.shape)
-    return Problem(f"tangent {n}x{n} (2-D)", X, Y, truth, 10.0, 1.0, 0.0, False)
+class Run(NamedTuple):
+    wall: float  # s
+    cpu: float  # s, user + system
+    rss: float  # MiB, peak resident set
 
 
-def rope(s: FloatArray, phase: float, lift: float) -> FloatArray:
-    """A 0.5 m rope lying on the table, bent by phase, metres."""
+def run(args: Sequence[str | Path], threads: int) -> Run:
+    env = dict(os.environ, OPENBLAS_NUM_THREADS=str(threads), OMP_NUM_THREADS=str(threads))
+    start = time.perf_counter()
+    child = subprocess.Popen(
+        [str(a) for a in args], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+    )
+    assert child.stderr is not None
+    err = child.stderr.read()
+    _, status, usage = os.wait4(child.pid, 0)
+    wall = time.perf_counter() - start
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise SystemExit(f"failed: {' '.join(map(str, args))}\n{err.decode()}")
+    return Run(wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024.0)
+
+
+def save_nodes(path: Path, nodes: np.ndarray) -> None:
+    state = {"kind": "rope", "frame_id": "world", "stamp_ns": 0, "nodes": nodes.tolist()}
+    path.write_text(json.dumps(state), encoding="utf-8")
+
+
+def rope(s: np.ndarray, phase: float, amplitude: float) -> np.ndarray:
     return np.column_stack(
-        [
-            0.3 + 0.5 * s,
-            0.12 * np.sin(2.0 * np.pi * s + phase),
-            0.005 + lift * np.sin(np.pi * s) ** 2,
-        ]
+        [0.3 + 0.5 * s, amplitude * np.sin(2 * np.pi * s + phase), np.full(s.size, 0.005)]
     )
 
 
-def tracking_problem(m: int, n: int, rng: np.random.Generator) -> Problem:
-    """Template rope nodes (m, 3) onto n noisy surface points of the moved rope, 5% outliers."""
-    nodes = np.linspace(0.0, 1.0, m)
-    Y = rope(nodes, 0.0, 0.0)
-    truth = rope(nodes, 0.6, 0.04) + np.array([0.02, 0.01, 0.0])
-    n_out = n // 20
-    s = rng.uniform(0.0, 1.0, n - n_out)
-    surface = rope(s, 0.6, 0.04) + np.array([0.02, 0.01, 0.0]) + rng.normal(0, 0.004, (len(s), 3))
-    outliers = rng.uniform([0.2, -0.3, 0.0], [0.9, 0.3, 0.1], (n_out, 3))
-    X = np.vstack([surface, outliers])[rng.permutation(n)]
-    return Problem(f"tracking {m}x{n} (3-D)", X, Y, truth, 2.0, 0.1, 0.1, False)
-
-
-def sheet(uv: FloatArray, bend: float) -> FloatArray:
-    u, v = uv[:, 0], uv[:, 1]
-    return np.column_stack([u + 0.1 * np.sin(2 * v), v, bend * np.sin(np.pi * u) * np.cos(1.5 * v)])
-
-
-def dense_problem(m: int, rng: np.random.Generator, estimate: bool) -> Problem:
-    """A cloth-like sheet of m random surface points (3-D, unit size) bent further and shifted."""
-    uv = rng.uniform(-1.0, 1.0, (m, 2))
-    Y = sheet(uv, 0.3)
-    truth = sheet(uv, 0.6) + np.array([0.1, 0.05, 0.0])
-    X = (truth + rng.normal(0.0, 0.01, truth.shape))[rng.permutation(m)]
-    return Problem(f"dense {m}x{m} (3-D)", X, Y, truth, 2.0, 1.0, 0.0, estimate)
-
-
-def ours(p: Problem, max_iter: int = 100, tol: float = 1e-5) -> tuple[FloatArray, int]:
-    big = p.X.shape[0] * p.Y.shape[0] > 4_000_000
-    result = register_nonrigid(
-        p.X,
-        p.Y,
-        options=EmOptions(w=p.w, max_iter=max_iter, tol=tol, keep_posterior=not big),
-        nonrigid=NonRigidOptions(lam=p.lam, beta=p.beta),
+def bend(points: np.ndarray) -> np.ndarray:
+    """A smooth non-rigid motion of about 2 cm (the ground truth of the Cartesian problems)."""
+    x, y, z = points.T
+    return points + np.column_stack(
+        [0.02 * np.sin(6 * y) + 0.01, 0.015 * np.cos(5 * x) + 0.005, 0.01 * np.sin(4 * x)]
     )
-    return result.transformed, result.iterations
 
 
-def theirs(p: Problem, max_iter: int = 100, tol: float = 1e-3) -> tuple[FloatArray, int]:
-    reg = pycpd.DeformableRegistration(
-        X=p.X, Y=p.Y, alpha=p.lam, beta=p.beta, w=p.w, max_iterations=max_iter, tolerance=tol
+def sheet(n: int, rng: np.random.Generator) -> np.ndarray:
+    uv = rng.uniform(-1.0, 1.0, (n, 2))
+    return np.column_stack(
+        [0.55 + 0.2 * uv[:, 0], 0.2 * uv[:, 1], 0.01 + 0.03 * np.sin(np.pi * uv[:, 0])]
     )
-    moved, _ = reg.register()
-    return moved, int(reg.iteration)
 
 
-def timed(run: Callable[[], tuple[FloatArray, int]], repeats: int) -> tuple[float, FloatArray, int]:
-    best = np.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        moved, iterations = run()
-        best = min(best, time.perf_counter() - start)
-    return best, moved, iterations
+def cartesian(name: str, train: np.ndarray, rng: np.random.Generator, **kw: int) -> Problem:
+    truth = bend(train)
+    test = (truth + rng.normal(0.0, 0.001, truth.shape))[rng.permutation(len(truth))]
+    return Problem(name, "cartesian", train, test, truth, kw.get("fixed", 0), kw.get("pycpd", 1) > 0)
 
 
-def peak_mb(run: Callable[[], object]) -> float:
-    tracemalloc.start()
-    run()
-    _, peak = tracemalloc.get_traced_memory()
-    tracemalloc.stop()
-    return peak / 1e6
+def problems(quick: bool, full: bool) -> list[Problem]:
+    rng = np.random.default_rng(20261215)
+    s = np.linspace(0.0, 1.0, 200)
+    out = [Problem("rope 200, tangent", "tangent", rope(s, 0.0, 0.1), rope(s, 0.6, 0.07), None, 0, True)]
+    out.append(cartesian("rope 1,500, cartesian, test permuted", rope(np.linspace(0, 1, 1500), 0.0, 0.1), rng))
+    if quick:
+        return out
+    volume = rng.uniform(-1.0, 1.0, (2000, 3)) * [0.1, 0.07, 0.04] + [0.55, 0.0, 0.05]
+    out.append(cartesian("volume 2,000, cartesian", volume, rng))
+    out.append(cartesian("cloth 5,000, cartesian", sheet(5000, rng), rng, fixed=0 if full else 5))
+    out.append(cartesian("cloth 10,000, cartesian", sheet(10000, rng), rng, pycpd=0))
+    return out
 
 
-def error(moved: FloatArray, truth: FloatArray) -> float:
+def registered(path: Path) -> tuple[np.ndarray, int]:
+    data = json.loads(path.read_text(encoding="utf-8"))
+    return np.asarray(data["transformed"], dtype=np.float64), int(data["iterations"])
+
+
+def error(moved: np.ndarray, truth: np.ndarray) -> float:
     return float(np.linalg.norm(moved - truth, axis=1).mean())
 
 
-def report(p: Problem) -> float:
-    small = p.X.shape[0] * p.Y.shape[0] <= 100_000
-    repeats = 20 if small else 1
-    t_ours, moved, it_ours = timed(lambda: ours(p), repeats)
-    err_ours = error(moved, p.truth)
-    mem_ours = peak_mb(lambda: ours(p))
+def stats(values: list[float]) -> tuple[float, float]:
+    return min(values), float(np.median(values))
+
+
+class Row(NamedTuple):
+    problem: Problem
+    threads: int
+    iterations: int
+    ours: list[Run]
+    theirs: list[Run]
+    note: str
+
+
+def measure(p: Problem, threads: int, runs: int, folder: Path) -> Row:
+    train, test, out = folder / "train.json", folder / "test.json", folder / "reg.json"
+    save_nodes(train, p.train)
+    save_nodes(test, p.test)
+    base = [TSREG, "register", train, test, "--space", p.space, "--out", out]
+    run(base, threads)
+    iterations = p.fixed or registered(out)[1]
+    fixed = [*base, "--max-iter", str(iterations), "--tol", "1e-300"]
+    baseline = [
+        sys.executable, PYCPD, train, test, p.space, iterations, LAM, BETA, W, folder / "p.npy"
+    ]
+    ours: list[Run] = []
+    theirs: list[Run] = []
+    for _ in range(runs):
+        ours.append(run(fixed, threads))
+        if p.pycpd:
+            theirs.append(run(baseline, threads))
+    moved, done = registered(out)
+    assert done == iterations, (done, iterations)
     note = ""
-    if not p.estimate_pycpd:
-        t_theirs, theirs_moved, it_theirs = timed(lambda: theirs(p), repeats)
-        mem_theirs = peak_mb(lambda: theirs(p))
-        err = error(theirs_moved, p.truth)
-        if err > 1.01 * err_ours:
-            note = (
-                f"\n    pycpd's own stop ({it_theirs} it) left error {err:.4g}; "
-                f"timed instead for our {it_ours} iterations"
-            )
-            t_theirs, theirs_moved, it_theirs = timed(
-                lambda: theirs(p, max_iter=it_ours, tol=0.0), repeats
-            )
-            err = error(theirs_moved, p.truth)
-        err_theirs = f"{err:.4g}"
-    else:
-        k = 2
-        start = time.perf_counter()
-        pycpd.DeformableRegistration(X=p.X, Y=p.Y, alpha=p.lam, beta=p.beta, w=p.w)
-        setup = time.perf_counter() - start
-        t_k, theirs_moved, _ = timed(lambda: theirs(p, max_iter=k, tol=0.0), 1)
-        per_iter = (t_k - setup) / k
-        t_theirs = setup + per_iter * it_ours
-        it_theirs = it_ours
-        mem_theirs = peak_mb(lambda: theirs(p, max_iter=1, tol=0.0))
-        mine_k, _ = ours(p, max_iter=k, tol=0.0)
-        err_theirs = "n/a"
-        note = (
-            f"\n    pycpd ESTIMATED: set-up {setup:.1f} s + {per_iter:.1f} s/iteration x {it_ours}"
-            f" iterations (ours); after {k} iterations both: error pycpd "
-            f"{error(theirs_moved, p.truth):.4g}, ours {error(mine_k, p.truth):.4g}, "
-            f"max difference {np.abs(theirs_moved - mine_k).max():.2g}; pycpd peak memory "
-            f"from 1 iteration (each allocates the same)"
-        )
-    if p.X.shape[0] * p.Y.shape[0] > 4_000_000:
-        note += "\n    ours with keep_posterior=False (the M x N posterior is not stored)"
-    print(
-        f"{p.name:<24} pycpd {t_theirs:9.4f} s ({it_theirs:3d} it) | ours {t_ours:8.4f} s "
-        f"({it_ours:3d} it) | x{t_theirs / t_ours:7.1f} | error pycpd {err_theirs:>8} ours "
-        f"{err_ours:.4g} | peak MB pycpd {mem_theirs:8.1f} ours {mem_ours:6.1f} "
-        f"(1/{mem_theirs / mem_ours:.0f}){note}",
-        flush=True,
+    if p.pycpd:
+        other = np.load(folder / "p.npy")
+        if p.truth is not None:
+            note = f"error tsreg {error(moved, p.truth) * 1e3:.3f} mm, pycpd {error(other, p.truth) * 1e3:.3f} mm"
+        else:
+            note = f"results differ by {float(np.abs(moved - other).max()):.2g} (tangent units)"
+    elif p.truth is not None:
+        note = f"error tsreg {error(moved, p.truth) * 1e3:.3f} mm (pycpd not run: ~2.5 GB and ~40 s per iteration)"
+    return Row(p, threads, iterations, ours, theirs, note)
+
+
+def print_row(r: Row) -> None:
+    (ow, ow_med), (oc, _), (orss, _) = (stats([getattr(x, f) for x in r.ours]) for f in Run._fields)
+    line = (
+        f"{r.problem.name:<38} BLAS {r.threads} | {r.iterations:3d} it | tsreg wall "
+        f"{ow:7.3f} / {ow_med:7.3f} s, cpu {oc:6.2f} s, {orss:6.0f} MiB"
     )
-    return t_theirs / t_ours
+    if r.theirs:
+        (tw, tw_med), (tc, _), (trss, _) = (stats([getattr(x, f) for x in r.theirs]) for f in Run._fields)
+        line += (
+            f" | pycpd {tw:7.2f} / {tw_med:7.2f} s, cpu {tc:6.2f} s, {trss:6.0f} MiB"
+            f" | x{tw / ow:6.1f} (min) x{tw_med / ow_med:6.1f} (median), memory 1/{trss / orss:.1f}"
+        )
+    print(f"{line}\n    {r.note}; load {os.getloadavg()[0]:.1f}", flush=True)
+
+
+def ratio(r: Row) -> tuple[float, float]:
+    """Speed-up from the minima and from the medians of the alternating runs."""
+    return (
+        min(x.wall for x in r.theirs) / min(x.wall for x in r.ours),
+        float(np.median([x.wall for x in r.theirs]) / np.median([x.wall for x in r.ours])),
+    )
+
+
+def goals(rows: list[Row]) -> None:
+    print("\ngoals of issue 14 (whole process, same iterations; ratio = pycpd wall / tsreg wall):")
+
+    def speed(prefix: str, target: float, label: str) -> None:
+        for r in (r for r in rows if r.problem.name.startswith(prefix) and r.theirs):
+            lo, med = ratio(r)
+            verdict = "met" if med >= target else "NOT met"
+            print(f"  {label:<34} {r.problem.name:<38} BLAS {r.threads}: x{lo:.1f} min, x{med:.1f} median -> {verdict}")
+
+    speed("rope 200", 1.0, ">= 1x pycpd at 200 nodes")
+    speed("rope 1,500", 10.0, ">= 10x at 1,000-2,000")
+    speed("volume 2,000", 10.0, ">= 10x at 1,000-2,000")
+    speed("cloth 5,000", 50.0, ">= 50x at 5,000")
+    for r in (r for r in rows if r.problem.name.startswith("cloth 5,000") and r.theirs):
+        share = min(x.rss for x in r.ours) / min(x.rss for x in r.theirs)
+        print(f"  {'<= 1/10 of pycpd peak memory':<34} {r.problem.name:<38} BLAS {r.threads}: 1/{1 / share:.1f} -> {'met' if share <= 0.1 else 'NOT met'}")
+    for r in (r for r in rows if r.problem.name.startswith("cloth 10,000")):
+        peak = max(x.rss for x in r.ours)
+        print(f"  {'10,000 x 10,000 in under 1 GB':<34} {r.problem.name:<38} BLAS {r.threads}: {peak:.0f} MiB peak -> {'met' if peak < 1024 else 'NOT met'}")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="small problems only (~30 s)")
-    quick = parser.parse_args().quick
-    rng = np.random.default_rng(20261214)
-    problems = [tangent_problem(n, rng) for n in (50, 100, 200)]
-    tracking = [(50, 2000), (100, 5000)] if quick else [(50, 2000), (100, 5000), (100, 10000)]
-    problems += [tracking_problem(m, n, rng) for m, n in tracking]
-    problems += [dense_problem(1000, rng, False)]
-    if not quick:
-        problems += [dense_problem(2000, rng, False), dense_problem(5000, rng, True)]
-    print(
-        f"non-rigid CPD, tsreg_cli.cpd vs pycpd {pycpd.__name__} 2.0.0; "
-        f"OMP_NUM_THREADS={os.environ['OMP_NUM_THREADS']}; peak memory by tracemalloc"
-    )
-    ratios = [report(p) for p in problems]
-    print(f"speed-up: min x{min(ratios):.1f}, max x{max(ratios):.1f}")
+    parser.add_argument("--quick", action="store_true", help="200 and 1,500 nodes only")
+    parser.add_argument("--full", action="store_true", help="pycpd to tsreg's count at 5,000 too")
+    parser.add_argument("--runs", type=int, default=3, help="alternating runs of each process")
+    args = parser.parse_args()
+    print(f"tsreg register vs a pycpd 2.0.0 process; {os.cpu_count()} cores, load {os.getloadavg()}")
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for p in problems(args.quick, args.full):
+            runs = args.runs if p.fixed == 0 or not p.pycpd else max(1, args.runs - 1)
+            for threads in (1, 2):
+                rows.append(measure(p, threads, runs, Path(tmp)))
+                print_row(rows[-1])
+    goals(rows)
 
 
 if __name__ == "__main__":

@@ -86,7 +86,8 @@ REGISTRATION_OPTIONS: tuple[tuple[str, Any, Any], ...] = (
         _option(
             LowRankChoice,
             "--low-rank",
-            "CPD kernel: dense, low-rank, or auto (low rank from 1000 training points on)",
+            "CPD kernel: dense, low-rank, or auto (chosen by the kernel measured and the memory "
+            "available)",
         ),
         LowRankChoice.auto,
     ),

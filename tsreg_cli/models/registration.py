@@ -40,7 +40,9 @@ class RegistrationParams(TsregModel):
         "auto",
         description=(
             "kernel of the CPD field: dense, a low-rank approximation (pivoted Cholesky), or "
-            "auto (low rank from 1000 training points on)"
+            "auto: chosen by the kernel measured (identity to 1e-16: a diagonal M-step; low rank "
+            "from 300 training points when the factor reaches its error bound at a rank cheaper "
+            "than dense; else dense, if it fits in memory)"
         ),
     )
     scaling: TangentScaling = TangentScaling()

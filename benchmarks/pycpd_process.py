@@ -1,0 +1,53 @@
+"""The baseline process of bench_cpd.py: pycpd on the same files, what a user would write.
+
+``python pycpd_process.py TRAIN.json TEST.json SPACE ITERATIONS LAM BETA W OUT.npy`` loads both
+NodeSets, builds the same point sets as ``tsreg register --space SPACE`` (tangent: node index *
+10 and the unwrapped segment angle in degrees, test angles shifted by whole turns towards the
+training ones; cartesian: the nodes), runs pycpd's DeformableRegistration for exactly ITERATIONS
+iterations and saves the moved training points. It imports only json, numpy and pycpd.
+"""
+
+import json
+import sys
+
+import numpy as np
+from pycpd import DeformableRegistration
+
+
+def nodes(path: str) -> np.ndarray:
+    with open(path, encoding="utf-8") as fh:
+        return np.asarray(json.load(fh)["nodes"], dtype=np.float64)
+
+
+def angles(points: np.ndarray) -> np.ndarray:
+    d = np.diff(points[:, :2], axis=0)
+    a = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+    return np.append(a, a[-1])
+
+
+def tangent_points(a: np.ndarray) -> np.ndarray:
+    return np.column_stack([10.0 * np.arange(a.size), np.degrees(a)])
+
+
+def main() -> None:
+    train, test, space, iterations, lam, beta, w, out = sys.argv[1:9]
+    Y, X = nodes(train), nodes(test)
+    if space == "tangent":
+        ya, xa = angles(Y), angles(X)
+        xa += 2.0 * np.pi * np.round((ya.mean() - xa.mean()) / (2.0 * np.pi))
+        Y, X = tangent_points(ya), tangent_points(xa)
+    reg = DeformableRegistration(
+        X=X,
+        Y=Y,
+        alpha=float(lam),
+        beta=float(beta),
+        w=float(w),
+        max_iterations=int(iterations),
+        tolerance=0.0,
+    )
+    moved, _ = reg.register()
+    np.save(out, moved)
+
+
+if __name__ == "__main__":
+    main()
