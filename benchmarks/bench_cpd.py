@@ -84,7 +84,7 @@ def rope(s: np.ndarray, phase: float, amplitude: float) -> np.ndarray:
 
 def bend(points: np.ndarray) -> np.ndarray:
     """A smooth non-rigid motion of about 2 cm (the ground truth of the Cartesian problems)."""
-    x, y, z = points.T
+    x, y, _ = points.T
     return points + np.column_stack(
         [0.02 * np.sin(6 * y) + 0.01, 0.015 * np.cos(5 * x) + 0.005, 0.01 * np.sin(4 * x)]
     )
@@ -100,14 +100,17 @@ def sheet(n: int, rng: np.random.Generator) -> np.ndarray:
 def cartesian(name: str, train: np.ndarray, rng: np.random.Generator, **kw: int) -> Problem:
     truth = bend(train)
     test = (truth + rng.normal(0.0, 0.001, truth.shape))[rng.permutation(len(truth))]
-    return Problem(name, "cartesian", train, test, truth, kw.get("fixed", 0), kw.get("pycpd", 1) > 0)
+    fixed, baseline = kw.get("fixed", 0), kw.get("pycpd", 1) > 0
+    return Problem(name, "cartesian", train, test, truth, fixed, baseline)
 
 
 def problems(quick: bool, full: bool) -> list[Problem]:
     rng = np.random.default_rng(20261215)
     s = np.linspace(0.0, 1.0, 200)
-    out = [Problem("rope 200, tangent", "tangent", rope(s, 0.0, 0.1), rope(s, 0.6, 0.07), None, 0, True)]
-    out.append(cartesian("rope 1,500, cartesian, test permuted", rope(np.linspace(0, 1, 1500), 0.0, 0.1), rng))
+    train, test = rope(s, 0.0, 0.1), rope(s, 0.6, 0.07)
+    out = [Problem("rope 200, tangent", "tangent", train, test, None, 0, True)]
+    long_rope = rope(np.linspace(0.0, 1.0, 1500), 0.0, 0.1)
+    out.append(cartesian("rope 1,500, cartesian, test permuted", long_rope, rng))
     if quick:
         return out
     volume = rng.uniform(-1.0, 1.0, (2000, 3)) * [0.1, 0.07, 0.04] + [0.55, 0.0, 0.05]
@@ -148,7 +151,16 @@ def measure(p: Problem, threads: int, runs: int, folder: Path) -> Row:
     iterations = p.fixed or registered(out)[1]
     fixed = [*base, "--max-iter", str(iterations), "--tol", "1e-300"]
     baseline = [
-        sys.executable, PYCPD, train, test, p.space, iterations, LAM, BETA, W, folder / "p.npy"
+        sys.executable,
+        PYCPD,
+        train,
+        test,
+        p.space,
+        iterations,
+        LAM,
+        BETA,
+        W,
+        folder / "p.npy",
     ]
     ours: list[Run] = []
     theirs: list[Run] = []
@@ -162,22 +174,24 @@ def measure(p: Problem, threads: int, runs: int, folder: Path) -> Row:
     if p.pycpd:
         other = np.load(folder / "p.npy")
         if p.truth is not None:
-            note = f"error tsreg {error(moved, p.truth) * 1e3:.3f} mm, pycpd {error(other, p.truth) * 1e3:.3f} mm"
+            ours_mm, theirs_mm = 1e3 * error(moved, p.truth), 1e3 * error(other, p.truth)
+            note = f"error tsreg {ours_mm:.3f} mm, pycpd {theirs_mm:.3f} mm"
         else:
             note = f"results differ by {float(np.abs(moved - other).max()):.2g} (tangent units)"
     elif p.truth is not None:
-        note = f"error tsreg {error(moved, p.truth) * 1e3:.3f} mm (pycpd not run: ~2.5 GB and ~40 s per iteration)"
+        ours_mm = 1e3 * error(moved, p.truth)
+        note = f"error tsreg {ours_mm:.3f} mm (pycpd not run: ~2.5 GB and ~40 s per iteration)"
     return Row(p, threads, iterations, ours, theirs, note)
 
 
 def print_row(r: Row) -> None:
-    (ow, ow_med), (oc, _), (orss, _) = (stats([getattr(x, f) for x in r.ours]) for f in Run._fields)
+    (ow, ow_med), (oc, _), (orss, _) = (stats([x[i] for x in r.ours]) for i in range(3))
     line = (
         f"{r.problem.name:<38} BLAS {r.threads} | {r.iterations:3d} it | tsreg wall "
         f"{ow:7.3f} / {ow_med:7.3f} s, cpu {oc:6.2f} s, {orss:6.0f} MiB"
     )
     if r.theirs:
-        (tw, tw_med), (tc, _), (trss, _) = (stats([getattr(x, f) for x in r.theirs]) for f in Run._fields)
+        (tw, tw_med), (tc, _), (trss, _) = (stats([x[i] for x in r.theirs]) for i in range(3))
         line += (
             f" | pycpd {tw:7.2f} / {tw_med:7.2f} s, cpu {tc:6.2f} s, {trss:6.0f} MiB"
             f" | x{tw / ow:6.1f} (min) x{tw_med / ow_med:6.1f} (median), memory 1/{trss / orss:.1f}"
@@ -193,14 +207,20 @@ def ratio(r: Row) -> tuple[float, float]:
     )
 
 
+def verdict(goal: str, r: Row, measured: str, met: bool) -> None:
+    print(
+        f"  {goal:<32} {r.problem.name:<38} BLAS {r.threads}: {measured} -> "
+        f"{'met' if met else 'NOT met'}"
+    )
+
+
 def goals(rows: list[Row]) -> None:
     print("\ngoals of issue 14 (whole process, same iterations; ratio = pycpd wall / tsreg wall):")
 
     def speed(prefix: str, target: float, label: str) -> None:
         for r in (r for r in rows if r.problem.name.startswith(prefix) and r.theirs):
             lo, med = ratio(r)
-            verdict = "met" if med >= target else "NOT met"
-            print(f"  {label:<34} {r.problem.name:<38} BLAS {r.threads}: x{lo:.1f} min, x{med:.1f} median -> {verdict}")
+            verdict(label, r, f"x{lo:.1f} min, x{med:.1f} median", med >= target)
 
     speed("rope 200", 1.0, ">= 1x pycpd at 200 nodes")
     speed("rope 1,500", 10.0, ">= 10x at 1,000-2,000")
@@ -208,10 +228,10 @@ def goals(rows: list[Row]) -> None:
     speed("cloth 5,000", 50.0, ">= 50x at 5,000")
     for r in (r for r in rows if r.problem.name.startswith("cloth 5,000") and r.theirs):
         share = min(x.rss for x in r.ours) / min(x.rss for x in r.theirs)
-        print(f"  {'<= 1/10 of pycpd peak memory':<34} {r.problem.name:<38} BLAS {r.threads}: 1/{1 / share:.1f} -> {'met' if share <= 0.1 else 'NOT met'}")
+        verdict("<= 1/10 of pycpd peak memory", r, f"1/{1 / share:.1f}", share <= 0.1)
     for r in (r for r in rows if r.problem.name.startswith("cloth 10,000")):
         peak = max(x.rss for x in r.ours)
-        print(f"  {'10,000 x 10,000 in under 1 GB':<34} {r.problem.name:<38} BLAS {r.threads}: {peak:.0f} MiB peak -> {'met' if peak < 1024 else 'NOT met'}")
+        verdict("10,000 x 10,000 in under 1 GB", r, f"{peak:.0f} MiB peak", peak < 1024)
 
 
 def main() -> None:
@@ -220,7 +240,8 @@ def main() -> None:
     parser.add_argument("--full", action="store_true", help="pycpd to tsreg's count at 5,000 too")
     parser.add_argument("--runs", type=int, default=3, help="alternating runs of each process")
     args = parser.parse_args()
-    print(f"tsreg register vs a pycpd 2.0.0 process; {os.cpu_count()} cores, load {os.getloadavg()}")
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"tsreg register vs a pycpd 2.0.0 process; {os.cpu_count()} cores, load {load}")
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for p in problems(args.quick, args.full):

@@ -13,7 +13,8 @@ from tests.cpd.shapes import (
     shuffled,
     smooth_warp,
 )
-from tsreg_cli.cpd import EmOptions, NonRigidOptions, register_nonrigid
+from tsreg_cli.cpd import EmOptions, NonRigidOptions, em, estep, register_nonrigid
+from tsreg_cli.cpd.estep import expectation, prepare_target
 from tsreg_cli.cpd.frame import working_frame
 
 DENSE = NonRigidOptions(lam=2.0, beta=2.0, low_rank="dense")
@@ -201,3 +202,29 @@ def test_posterior_field_and_objective_are_consistent_for_any_input(
     assume(result.sigma2 > 1e-9 * float(np.var(X)))  # not collapsed onto the sigma2 floor
     objective = np.array(result.objective)
     assert np.all(np.diff(objective) <= 1e-9 * np.maximum(1.0, np.abs(objective[1:])))
+
+
+def test_matches_pycpd_where_late_e_steps_skip_pairs_and_use_both_threads(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # a rope-like set long against its noise: once sigma is small the E-step windows skip most
+    # pairs (asserted below), and the blocks are shared among two threads (even this small set)
+    monkeypatch.setattr(em, "PARALLEL_MIN_PAIRS", 0)
+    monkeypatch.setattr(estep, "PARALLEL_MIN_PAIRS", 0)
+    rng = np.random.default_rng(46)
+    t = np.sort(rng.uniform(0.0, 1.0, 400))
+    Y = np.column_stack([t, 0.15 * np.sin(5.0 * t), 0.05 * np.cos(3.0 * t)])
+    X = shuffled(smooth_warp(Y, 0.02) + 0.002 * rng.standard_normal(Y.shape), rng)
+    options = EmOptions(max_iter=20, tol=0.0, threads=2)
+    ours = register_nonrigid(X, Y, options=options, nonrigid=DENSE)
+    reg = pycpd.DeformableRegistration(
+        X=X, Y=Y, alpha=2.0, beta=2.0, w=0.0, max_iterations=20, tolerance=0.0
+    )
+    moved, _ = reg.register()
+    np.testing.assert_allclose(ours.transformed, moved, atol=1e-9)
+    assert ours.sigma2 == pytest.approx(reg.sigma2, rel=1e-8)
+    frame = working_frame(X, Y, False)
+    final = expectation(
+        prepare_target(frame.X), ours.transformed - X.mean(axis=0), ours.sigma2, 0.0
+    )
+    assert final.pairs < 0.5 * 400 * 400
