@@ -38,6 +38,7 @@ HERE = Path(__file__).resolve().parent
 TSREG = Path(sys.executable).parent / "tsreg"
 PYCPD = HERE / "pycpd_process.py"
 LAM, BETA, W = 10.0, 1.0, 0.0  # tsreg's defaults (the paper's), given to pycpd as well
+SLOW = 20.0  # s: a baseline run slower than this is run twice, not --runs times
 
 
 class Problem(NamedTuple):
@@ -164,7 +165,9 @@ def measure(p: Problem, threads: int, runs: int, folder: Path) -> Row:
     ]
     ours: list[Run] = []
     theirs: list[Run] = []
-    for _ in range(runs):
+    for k in range(runs):
+        if k >= 2 and theirs and theirs[0].wall > SLOW:
+            break  # two alternating runs of a baseline this slow are enough for min and median
         ours.append(run(fixed, threads))
         if p.pycpd:
             theirs.append(run(baseline, threads))
