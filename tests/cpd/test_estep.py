@@ -65,6 +65,25 @@ def test_a_target_far_from_every_centroid_gets_its_exact_softmax_row() -> None:
     assert np.all((stats.posterior == 0) | (np.abs(stats.posterior) >= tiny))
 
 
+@pytest.mark.parametrize("w", [0.0, 0.1])
+def test_many_far_targets_are_recomputed_a_block_at_a_time(
+    w: float, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(estep, "BLOCK_ELEMENTS", 16)  # chunks of 5 far rows against 3 centroids
+    rng = np.random.default_rng(74)
+    far = 1e3 + rng.uniform(0.0, 50.0, (23, 2))
+    X = np.vstack([far, rng.normal(0.0, 0.1, (9, 2))])
+    Z = np.array([[0.0, 0.1], [0.1, 0.0], [3.0, 3.0]])
+    stats = expectation(prepare_target(X), Z, 1e-2, w, Capture(posterior=True, min_weight=1e-12))
+    assert stats.posterior is not None and stats.correspondence is not None
+    np.testing.assert_allclose(stats.correspondence.dense(), softmax_rows(X, Z, 1e-2), atol=1e-12)
+    if w == 0.0:  # every target is explained by the centroids alone
+        np.testing.assert_allclose(stats.posterior.sum(axis=0), 1.0, rtol=1e-12)
+        np.testing.assert_allclose(stats.Pt1, 1.0, rtol=1e-12)
+    else:  # the far ones are all outlier
+        assert np.all(stats.Pt1[:23] < 1e-12)
+
+
 @pytest.mark.parametrize("w", [0.0, 0.2])
 @pytest.mark.parametrize("sigma2", [1e-4, 1e-5])
 def test_windows_skip_pairs_within_the_stated_error(w: float, sigma2: float) -> None:

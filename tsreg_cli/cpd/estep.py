@@ -255,27 +255,39 @@ def _run_blocks(s: _Setup, blocks: Sequence[Block]) -> _Partial:
 
 
 def _exact_rows(s: _Setup, rows: IntArray) -> _Partial:
-    """Rows (sorted indices) against every centroid, each shifted by its largest exponent."""
+    """Rows (sorted indices) against every centroid, each shifted by its largest exponent.
+
+    A block of rows at a time, so that many far targets (outliers) need no (rows, M) array.
+    """
     M, D = s.Zs.shape
-    xb = s.aug[rows]
-    e = xb @ s.z_aug_t
-    top = e.max(axis=1)
-    e -= top[:, None]
-    np.maximum(e, MIN_EXPONENT, out=e)
-    np.exp(e, out=e)
-    total = e.sum(axis=1)  # >= 1: the largest term is exp(0)
-    log_den = top + np.log(total) if s.c == 0.0 else np.logaddexp(top + np.log(total), np.log(s.c))
-    scale = np.exp(top - log_den)  # 1 / den in units of the shifted exponentials
-    s.Pt1[rows] = total * scale
-    px1 = e.T @ (xb[:, : D + 1] * scale[:, None])
-    picks, bests = [], []
-    if s.capture.min_weight > 0.0:
-        (r, col, share), (br, bc, bs) = _pick(e, total, s.capture)
-        picks.append((rows[r], col, share))
-        bests.append((rows[br], bc, bs))
-    if s.posterior is not None:
-        s.posterior[rows] = e * scale[:, None]
-    return _Partial(px1, float(log_den.sum()), [], picks, bests, rows.size * M)
+    px1 = np.zeros((M, D + 1))
+    log_den = 0.0
+    picks: list[Picked] = []
+    bests: list[Picked] = []
+    step = max(1, BLOCK_ELEMENTS // max(M, 1))
+    for first in range(0, rows.size, step):
+        chunk = rows[first : first + step]
+        xb = s.aug[chunk]
+        e = xb @ s.z_aug_t
+        top = e.max(axis=1)
+        e -= top[:, None]
+        np.maximum(e, MIN_EXPONENT, out=e)
+        np.exp(e, out=e)
+        total = e.sum(axis=1)  # >= 1: the largest term is exp(0)
+        logs = top + np.log(total)
+        if s.c > 0.0:
+            logs = np.logaddexp(logs, np.log(s.c))
+        scale = np.exp(top - logs)  # 1 / den in units of the shifted exponentials
+        log_den += float(logs.sum())
+        s.Pt1[chunk] = total * scale
+        px1 += e.T @ (xb[:, : D + 1] * scale[:, None])
+        if s.capture.min_weight > 0.0:
+            (r, col, share), (br, bc, bs) = _pick(e, total, s.capture)
+            picks.append((chunk[r], col, share))
+            bests.append((chunk[br], bc, bs))
+        if s.posterior is not None:
+            s.posterior[chunk] = e * scale[:, None]
+    return _Partial(px1, log_den, [], picks, bests, rows.size * M)
 
 
 class Workers(NamedTuple):
