@@ -4,9 +4,11 @@ The training state is the moving set (M nodes), the test state the fixed one (N 
 correspondence ``C`` (N, M) says how much test node n corresponds to training node m; each row
 sums to 1. It is the CPD posterior p(m | x_n) of the final E-step, renormalised over the
 training nodes (the outlier share drops out), kept sparse: entries below MIN_WEIGHT of their row
-are dropped (a row loses at most M * MIN_WEIGHT, 1e-8 at 10,000 nodes) and at most MAX_PER_ROW
-kept per row. A test node far from every training node still gets its exact row (the E-step
-recomputes such rows shifted by their largest exponent).
+are dropped (a row loses at most M * MIN_WEIGHT, 1e-8 at 10,000 nodes), except each column's
+largest, and at most MAX_PER_ROW (the largest) are kept per row, a cap only a correspondence
+blurred over more than 512 nodes reaches; ``matches.dropped`` says the most a row lost. A test
+node far from every training node still gets its exact row (the E-step recomputes such rows
+shifted by their largest exponent).
 """
 
 import hashlib
