@@ -61,6 +61,7 @@ def main() -> None:
             np.exp(block32, out=out32)
 
     start = initial_sigma2(X, Y)
+    goal: list[str] = []
     print(f"E-step {N} x {M}, D=3, w=0; load {os.getloadavg()[0]:.1f}; times in ms, min / median")
     with ThreadPoolExecutor(2) as pool:
         two = Workers(pool, 2)
@@ -83,6 +84,12 @@ def main() -> None:
                 f"{result['two'][0] / f[0]:.2f}x floor",
                 flush=True,
             )
+            if label == "first":
+                for name, key in (("one thread", "one"), ("two threads", "two")):
+                    ratio = result[key][0] / f[0]
+                    verdict = "met" if ratio <= 2.0 else "NOT met"
+                    goal.append(f"{name} {ratio:.2f}x the floor -> {verdict}")
+    print(f"goal of issue 14, an E-step within 2x of its floor (every pair): {'; '.join(goal)}")
 
 
 if __name__ == "__main__":
