@@ -26,7 +26,9 @@ except SystemExit as exit:
 models = sorted(m for m in sys.modules if m.startswith("tsreg_cli.models."))
 print(json.dumps([[m for m in {UNUSED!r} if m in sys.modules], models]))
 """
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-c", script], check=False, capture_output=True, text=True
+    )
     assert done.returncode == 0, done.stderr
     unused, models = json.loads(done.stdout.splitlines()[-1])
     assert unused == []
