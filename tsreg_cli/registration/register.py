@@ -5,10 +5,12 @@ correspondence ``C`` (N, M) says how much test node n corresponds to training no
 sums to 1. It is the CPD posterior p(m | x_n) of the final E-step, renormalised over the
 training nodes (the outlier share drops out), kept sparse: entries below MIN_WEIGHT of their row
 are dropped (a row loses at most M * MIN_WEIGHT, 1e-8 at 10,000 nodes), except each column's
-largest, and at most MAX_PER_ROW (the largest) are kept per row, a cap only a correspondence
-blurred over more than 512 nodes reaches; ``matches.dropped`` says the most a row lost. A test
-node far from every training node still gets its exact row (the E-step recomputes such rows
-shifted by their largest exponent).
+largest, and at most ``max_per_row(N)`` (the largest) are kept per row: the whole matrix holds
+about ENTRY_BUDGET entries at most (12 MiB in memory, ~25 MB of JSON), a cap only a blurred
+correspondence of a large registration reaches (5,000 x 5,000 after 5 iterations: 280 nodes
+per row carry weight); ``matches.dropped`` says the most a row lost. A test node far from
+every training node still gets its exact row (the E-step recomputes such rows shifted by
+their largest exponent).
 """
 
 import hashlib
@@ -27,7 +29,13 @@ from tsreg_cli.models.registration import Kernel, RegistrationParams, Space
 from tsreg_cli.tangent.curve import check_nodes, tangent_points, to_tangent
 
 MIN_WEIGHT = 1e-12
-MAX_PER_ROW = 512
+ENTRY_BUDGET = 1 << 19
+MIN_PER_ROW = 32
+
+
+def max_per_row(N: int) -> int:
+    """Entries kept per row of an N-row correspondence: ENTRY_BUDGET in all, at least 32."""
+    return max(MIN_PER_ROW, ENTRY_BUDGET // max(N, 1))
 
 
 class NodeDigests(NamedTuple):
@@ -77,7 +85,7 @@ def soft_correspondence(
         moved,
         max(sigma2, 1e-300),
         0.0,
-        Capture(min_weight=min_weight, max_per_row=MAX_PER_ROW),
+        Capture(min_weight=min_weight, max_per_row=max_per_row(target.shape[0])),
     )
     assert stats.correspondence is not None
     return stats.correspondence
@@ -95,7 +103,7 @@ def aligned_turns(angles: FloatArray, reference: FloatArray) -> FloatArray:
     return shifted
 
 
-def _em_options(params: RegistrationParams, anneal: bool) -> EmOptions:
+def _em_options(params: RegistrationParams, anneal: bool, targets: int) -> EmOptions:
     # Annealing from a wide sigma2 only sharpens the right assignment when the two sets are
     # registered on a common scale: measured in the bend study (README).
     return EmOptions(
@@ -106,7 +114,7 @@ def _em_options(params: RegistrationParams, anneal: bool) -> EmOptions:
         anneal_rate=params.anneal_rate if anneal else 1.0,
         sigma2_floor=params.sigma2_floor if anneal else 0.0,
         correspondence_min_weight=MIN_WEIGHT,
-        correspondence_max_per_row=MAX_PER_ROW,
+        correspondence_max_per_row=max_per_row(targets),
     )
 
 
@@ -150,7 +158,7 @@ def _cpd(
         result = register_nonrigid(
             target,
             moving,
-            options=_em_options(params, anneal),
+            options=_em_options(params, anneal, target.shape[0]),
             nonrigid=NonRigidOptions(lam=params.lam, beta=params.beta, low_rank=params.low_rank),
             progress=progress,
         )
