@@ -10,7 +10,7 @@ OMP_NUM_THREADS exported to both processes):
   and lam / beta / w), started the same way;
 - at a fixed iteration count: tsreg first runs to its own convergence, then both run exactly
   that many iterations (tsreg ``--max-iter K --tol 1e-300``, pycpd ``tolerance=0``); at 5,000
-  nodes both run 5 iterations (pycpd needs ~10 s per iteration there), unless ``--full``;
+  nodes both run 10 iterations (pycpd needs 5-10 s per iteration there), unless ``--full``;
 - at equal ground-truth error: the mean distance of each process's moved training points to
   where they truly belong is printed for both (Cartesian problems), and for the tangent
   problem, whose truth is not known, the largest difference between the two results;
@@ -116,7 +116,7 @@ def problems(quick: bool, full: bool) -> list[Problem]:
         return out
     volume = rng.uniform(-1.0, 1.0, (2000, 3)) * [0.1, 0.07, 0.04] + [0.55, 0.0, 0.05]
     out.append(cartesian("volume 2,000, cartesian", volume, rng))
-    out.append(cartesian("cloth 5,000, cartesian", sheet(5000, rng), rng, fixed=0 if full else 5))
+    out.append(cartesian("cloth 5,000, cartesian", sheet(5000, rng), rng, fixed=0 if full else 10))
     out.append(cartesian("cloth 10,000, cartesian", sheet(10000, rng), rng, pycpd=0))
     return out
 
@@ -242,12 +242,15 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="200 and 1,500 nodes only")
     parser.add_argument("--full", action="store_true", help="pycpd to tsreg's count at 5,000 too")
     parser.add_argument("--runs", type=int, default=3, help="alternating runs of each process")
+    parser.add_argument("--only", default="", help="only the problems whose name starts so")
     args = parser.parse_args()
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     print(f"tsreg register vs a pycpd 2.0.0 process; {os.cpu_count()} cores, load {load}")
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for p in problems(args.quick, args.full):
+            if not p.name.startswith(args.only):
+                continue
             runs = args.runs if p.fixed == 0 or not p.pycpd else max(1, args.runs - 1)
             for threads in (1, 2):
                 rows.append(measure(p, threads, runs, Path(tmp)))
