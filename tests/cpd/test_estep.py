@@ -148,3 +148,23 @@ def test_the_sparse_correspondence_is_the_renormalised_posterior_and_drops_what_
         np.argmax(capped.correspondence.dense(), axis=1), np.argmax(full, axis=1)
     )
     np.testing.assert_array_equal(np.argmax(C.dense(), axis=0), np.argmax(full, axis=0))
+
+
+def test_a_centroid_no_window_reaches_keeps_its_best_target_in_the_correspondence() -> None:
+    # a training rope longer than the test rope: its last nodes are far beyond every target
+    # along the axis, so no window holds them, yet warp's grasp node is their column's argmax
+    t = np.linspace(0.0, 1.0, 400)
+    X = np.column_stack([t, 0.05 * np.sin(4 * t)])
+    u = np.linspace(0.0, 1.3, 300)
+    Z = np.column_stack([u, 0.05 * np.sin(4 * u)])
+    sigma2 = 1e-5
+    stats = expectation(prepare_target(X), Z, sigma2, 0.0, Capture(min_weight=1e-12))
+    assert stats.pairs < 0.2 * 400 * 300 and stats.correspondence is not None
+    C = stats.correspondence
+    beyond = Z[:, 0] > 1.0 + 1e-9
+    assert beyond.sum() > 60
+    d2 = np.sum((X[:, None, :] - Z[None, :, :]) ** 2, axis=2)
+    log_share = -d2 / (2 * sigma2)
+    log_share -= np.logaddexp.reduce(log_share, axis=1, keepdims=True)
+    np.testing.assert_array_equal(np.argmax(C.dense(), axis=0), np.argmax(log_share, axis=0))
+    assert np.all(C.dense()[:, beyond].max(axis=0) > 0.0)

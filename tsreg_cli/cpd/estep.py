@@ -171,6 +171,7 @@ class _Setup(NamedTuple):
     clamp: bool  # some exponent may fall below -CLAMP_FREE
     capture: Capture
     Pt1: FloatArray  # (N,) sorted, written by every block
+    log_total: FloatArray  # (N,) sorted log sum_m exp(exponent), when capturing the correspondence
     posterior: FloatArray | None  # (N, M) sorted rows and centroids, written by every block
 
 
@@ -185,17 +186,39 @@ class _Partial(NamedTuple):
     log_den: float
     far: list[IntArray]  # sorted rows left for the exact pass
     picks: list[Picked]  # correspondence entries: shares >= min_weight of their row
-    bests: list[Picked]  # each centroid's largest share in a block, candidates
+    best: "ColumnBest"  # each centroid's largest share so far and its target
     pairs: int
 
 
-def _pick(e: FloatArray, total: FloatArray, capture: Capture) -> tuple[Picked, Picked]:
+class ColumnBest(NamedTuple):
+    """Each centroid's largest share over the rows seen, and that row (sorted index)."""
+
+    share: FloatArray  # (M,), -1 where no row was seen
+    row: IntArray  # (M,)
+
+    @staticmethod
+    def empty(M: int) -> "ColumnBest":
+        return ColumnBest(np.full(M, -1.0), np.zeros(M, dtype=np.int64))
+
+    def update(self, share: FloatArray, rows: IntArray, lo: int) -> None:
+        """Fold in ``share`` (r, w) of sorted targets ``rows`` (r,) and centroids lo .. lo + w."""
+        top = np.argmax(share, axis=0)
+        values = share[top, np.arange(share.shape[1])]
+        current = self.share[lo : lo + share.shape[1]]
+        better = values > current
+        current[better] = values[better]
+        self.row[lo : lo + share.shape[1]][better] = rows[top[better]]
+
+    def merge(self, other: "ColumnBest") -> None:
+        better = other.share > self.share
+        self.share[better] = other.share[better]
+        self.row[better] = other.row[better]
+
+
+def _pick(e: FloatArray, total: FloatArray, capture: Capture) -> tuple[Picked, FloatArray]:
     """Entries of e (rows, w) that are at least min_weight of their row's total (rows,), and
-    each column's largest share (so a column's argmax survives the dropping)."""
+    the shares (rows, w) themselves (for each column's best, which survives the dropping)."""
     share = e / total[:, None]
-    top_rows = np.argmax(share, axis=0)
-    columns = np.arange(e.shape[1], dtype=np.int64)
-    best = (top_rows.astype(np.int64), columns, share[top_rows, columns])
     keep = share >= capture.min_weight
     if capture.max_per_row and e.shape[1] > capture.max_per_row:
         crowded = np.flatnonzero(keep.sum(axis=1) > capture.max_per_row)
@@ -205,7 +228,7 @@ def _pick(e: FloatArray, total: FloatArray, capture: Capture) -> tuple[Picked, P
             keep[crowded] = False
             keep[crowded[:, None], top] = True
     rows, cols = np.nonzero(keep)
-    return (rows.astype(np.int64), cols.astype(np.int64), share[rows, cols]), best
+    return (rows.astype(np.int64), cols.astype(np.int64), share[rows, cols]), share
 
 
 def _run_blocks(s: _Setup, blocks: Sequence[Block]) -> _Partial:
@@ -216,7 +239,7 @@ def _run_blocks(s: _Setup, blocks: Sequence[Block]) -> _Partial:
     log_den, pairs = 0.0, 0
     far: list[IntArray] = []
     picks: list[Picked] = []
-    bests: list[Picked] = []
+    best = ColumnBest.empty(M if s.capture.min_weight > 0.0 else 0)
     for a, b, lo, hi in blocks:
         rows, width = b - a, hi - lo
         if width == 0:
@@ -242,16 +265,18 @@ def _run_blocks(s: _Setup, blocks: Sequence[Block]) -> _Partial:
         else:
             log_den += float(np.log(total + s.c).sum())
         s.Pt1[a:b] = total * inv
+        if s.log_total.size:
+            s.log_total[a:b] = np.log(total)
         px1[lo:hi] += e.T @ (xb[:, : D + 1] * inv[:, None])
         if s.capture.min_weight > 0.0:
             kept = np.flatnonzero(~lost)
             if kept.size:
-                (r, col, share), (br, bc, bs) = _pick(e[kept], total[kept], s.capture)
+                (r, col, share), shares = _pick(e[kept], total[kept], s.capture)
                 picks.append((a + kept[r], lo + col, share))
-                bests.append((a + kept[br], lo + bc, bs))
+                best.update(shares, a + kept, lo)
         if s.posterior is not None:
             s.posterior[a:b, lo:hi] = e * inv[:, None]
-    return _Partial(px1, log_den, far, picks, bests, pairs)
+    return _Partial(px1, log_den, far, picks, best, pairs)
 
 
 def _exact_rows(s: _Setup, rows: IntArray) -> _Partial:
@@ -263,7 +288,7 @@ def _exact_rows(s: _Setup, rows: IntArray) -> _Partial:
     px1 = np.zeros((M, D + 1))
     log_den = 0.0
     picks: list[Picked] = []
-    bests: list[Picked] = []
+    best = ColumnBest.empty(M if s.capture.min_weight > 0.0 else 0)
     step = max(1, BLOCK_ELEMENTS // max(M, 1))
     for first in range(0, rows.size, step):
         chunk = rows[first : first + step]
@@ -280,14 +305,16 @@ def _exact_rows(s: _Setup, rows: IntArray) -> _Partial:
         scale = np.exp(top - logs)  # 1 / den in units of the shifted exponentials
         log_den += float(logs.sum())
         s.Pt1[chunk] = total * scale
+        if s.log_total.size:
+            s.log_total[chunk] = top + np.log(total)
         px1 += e.T @ (xb[:, : D + 1] * scale[:, None])
         if s.capture.min_weight > 0.0:
-            (r, col, share), (br, bc, bs) = _pick(e, total, s.capture)
+            (r, col, share), shares = _pick(e, total, s.capture)
             picks.append((chunk[r], col, share))
-            bests.append((chunk[br], bc, bs))
+            best.update(shares, chunk, 0)
         if s.posterior is not None:
             s.posterior[chunk] = e * scale[:, None]
-    return _Partial(px1, log_den, [], picks, bests, rows.size * M)
+    return _Partial(px1, log_den, [], picks, best, rows.size * M)
 
 
 class Workers(NamedTuple):
@@ -337,6 +364,7 @@ def expectation(
         clamp=_reach2(target.aug[:, :D], Zs) > 2.0 * sigma2 * CLAMP_FREE,
         capture=capture,
         Pt1=np.empty(N),
+        log_total=np.empty(N if capture.min_weight > 0.0 else 0),
         posterior=np.zeros((N, M)) if capture.posterior else None,
     )
     total_pairs = sum((b - a) * (hi - lo) for a, b, lo, hi in plan.blocks)
@@ -360,19 +388,37 @@ def _joined(picked: list[Picked], order: IntArray, zindex: IntArray) -> Picked:
     return rows, cols, np.concatenate([v for _, _, v in picked])
 
 
+def _fill_unseen(s: _Setup, best: ColumnBest) -> None:
+    """Best targets of the centroids no window reached, against every target (log domain).
+
+    Their share underflows or nearly so; it is kept at least ``tiny`` so the entry, and with it
+    the column's argmax, survives.
+    """
+    unseen = np.flatnonzero(best.share <= 0.0)
+    step = max(1, BLOCK_ELEMENTS // max(s.aug.shape[0], 1))
+    for first in range(0, unseen.size, step):
+        chunk = unseen[first : first + step]
+        log_share = s.z_aug_t[:, chunk].T @ s.aug.T - s.log_total  # (k, N)
+        rows = np.argmax(log_share, axis=1)
+        top = log_share[np.arange(chunk.size), rows]
+        best.share[chunk] = np.maximum(np.exp(np.minimum(top, 0.0)), np.finfo(np.float64).tiny)
+        best.row[chunk] = rows
+
+
 def _correspondence(
     target: Target, s: _Setup, zindex: IntArray, partials: list[_Partial]
 ) -> RowSparse:
     rows, cols, shares = _joined([x for p in partials for x in p.picks], target.order, zindex)
-    br, bc, bs = _joined([x for p in partials for x in p.bests], target.order, zindex)
-    first = np.lexsort((br, -bs, bc))  # per centroid: largest share, then lowest target
-    bc_sorted = bc[first]
-    winners = first[np.r_[True, bc_sorted[1:] != bc_sorted[:-1]]] if bc.size else first
+    best = partials[0].best
+    for p in partials[1:]:
+        best.merge(p.best)
+    _fill_unseen(s, best)
+    seen = np.flatnonzero(best.share > 0.0)
     return assemble(
         (target.X.shape[0], s.Zs.shape[0]),
-        np.concatenate([rows, br[winners]]),
-        np.concatenate([cols, bc[winners]]),
-        np.concatenate([shares, bs[winners]]),
+        np.concatenate([rows, target.order[best.row[seen]]]),
+        np.concatenate([cols, zindex[seen]]),
+        np.concatenate([shares, best.share[seen]]),
         s.capture.min_weight,
     )
 
