@@ -30,7 +30,7 @@ def register_command(
     from tsreg_cli.fileio import load_model, save_model
     from tsreg_cli.models import NodeSet
     from tsreg_cli.registration import register_pair, to_model
-    from tsreg_cli.warp import orientation_line
+    from tsreg_cli.registration.wording import orientation_line
 
     params = options.params
     train_state, test_state = load_model(train, NodeSet), load_model(test, NodeSet)
@@ -44,12 +44,15 @@ def register_command(
         )
     outcome = pair.outcome
     save_model(out, to_model(outcome, params))
-    sharp = float(np.mean(np.max(outcome.correspondence, axis=1)))
+    matches = outcome.matches
+    sharp = float(np.maximum.reduceat(matches.weights, matches.indptr[:-1]).mean())
     info(
         f"{space.value} registration: {len(train_state.nodes)} training onto "
         f"{len(test_state.nodes)} test nodes, {outcome.iterations} iterations, "
         f"{'converged' if outcome.converged else 'NOT converged (iteration cap)'}, "
-        f"sigma2 {outcome.sigma2:.4g}, mean peak correspondence {sharp:.3f}"
+        f"sigma2 {outcome.sigma2:.4g}, {outcome.kernel} kernel, mean peak correspondence "
+        f"{sharp:.3f} ({matches.weights.size} of {matches.shape[0] * matches.shape[1]} entries "
+        "kept)"
     )
     info(f"  {orientation_line(pair, params)}")
     info(f"-> {out}")

@@ -7,14 +7,24 @@ from typing import Literal
 from tsreg_cli.errors import CpdError
 
 LowRankChoice = Literal["auto", "dense", "low-rank"]
+KernelPath = Literal["dense", "low-rank", "identity"]
 
-LOW_RANK_MIN_POINTS = 1000
-"""``low_rank="auto"`` uses the low-rank kernel from this many moving points (M) on."""
+LOW_RANK_MIN_POINTS = 300
+"""``low_rank="auto"`` tries the low-rank kernel from this many moving points (M) on."""
+
+MAX_AUTO_RANK = 1000
+"""The automatic rank cap: pivoted Cholesky reads its M x K factor once per column."""
 
 
 def _finite(name: str, value: float) -> None:
     if not math.isfinite(value):
         raise CpdError(f"{name} must be a finite number, got {value!r}")
+
+
+def _check_counts(max_per_row: int, threads: int) -> None:
+    for name, value in (("correspondence_max_per_row", max_per_row), ("threads", threads)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise CpdError(f"{name} must be an integer >= 0, got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -29,7 +39,12 @@ class EmOptions:
         points to their own set's mean), so lam/beta/tol mean the same in any units; every result
         is mapped back to input units. One scale for both sets (reference CPD uses one per set)
         keeps the sets' relative size, which is physical for ropes and cloth.
-    keep_posterior : False never stores the (M, N) posterior (memory O((M + N) D)).
+    keep_posterior : True also returns the dense (M, N) posterior of the final alignment
+        (memory O(M N)); False (the default) never forms it (memory O((M + N) D + blocks)).
+    correspondence_min_weight : > 0 also returns the sparse correspondence p(m | x_n)
+        renormalised over m (N, M) of the final alignment, entries >= this share of their row.
+    correspondence_max_per_row : > 0 keeps at most this many (the largest) entries per row.
+    threads : threads sharing the E-step's blocks; 0 means one per available core.
     anneal_rate : 1 is the maximum-likelihood sigma2 update; in (0, 1) is deterministic
         annealing, ``sigma2 <- max(sigma2 * anneal_rate, sigma2_floor)`` at each iteration.
     sigma2_floor : lower bound of sigma2, input units squared (0: none but a tiny positive one).
@@ -41,7 +56,10 @@ class EmOptions:
     max_iter: int = 100
     tol: float = 1e-5
     normalize: bool = False
-    keep_posterior: bool = True
+    keep_posterior: bool = False
+    correspondence_min_weight: float = 0.0
+    correspondence_max_per_row: int = 0
+    threads: int = 0
     anneal_rate: float = 1.0
     sigma2_floor: float = 0.0
     sigma2_init: float = 0.0
@@ -49,6 +67,13 @@ class EmOptions:
     def __post_init__(self) -> None:
         for name in ("w", "tol", "anneal_rate", "sigma2_floor", "sigma2_init"):
             _finite(name, getattr(self, name))
+        _finite("correspondence_min_weight", self.correspondence_min_weight)
+        if not 0.0 <= self.correspondence_min_weight < 1.0:
+            raise CpdError(
+                "correspondence_min_weight must be in [0, 1) (0: no correspondence), got "
+                f"{self.correspondence_min_weight}"
+            )
+        _check_counts(self.correspondence_max_per_row, self.threads)
         if not 0.0 <= self.w < 1.0:
             raise CpdError(f"w (outlier weight) must be in [0, 1), got {self.w}")
         if isinstance(self.max_iter, bool) or not isinstance(self.max_iter, int):
@@ -76,9 +101,15 @@ class NonRigidOptions:
         ``EmOptions.normalize``).
     low_rank : "dense" solves the exact M x M system each iteration (O(M^3)); "low-rank" uses a
         rank-K factor ``G ~ L L^T`` of the kernel from pivoted Cholesky (O(M K^2) once, O(M K^2)
-        per iteration); "auto" takes the low-rank path when M >= LOW_RANK_MIN_POINTS (1000) and
-        the factor reaches ``rank_tol`` within ``rank`` columns, the dense path otherwise.
-    rank : largest rank K of the low-rank factor.
+        per iteration); "auto" measures the kernel first: when its off-diagonal entries are
+        provably below 1e-16 of the diagonal (points many beta apart, as in tangent space) the
+        M-step is the exact diagonal one (O(M)); else, from LOW_RANK_MIN_POINTS (300) on, the
+        low-rank path when the factor reaches ``rank_tol`` within the rank at which it stays
+        cheaper than dense (it stops early when the residual's measured decay says it will
+        not); else dense. A dense path that would not fit in memory is never taken by auto,
+        and refused with the sizes that would fit when asked for.
+    rank : largest rank K of the low-rank factor; 0 means min(M // 4, MAX_AUTO_RANK) (beyond
+        M / 4 the factor costs about as much as the dense solve), within the memory available.
     rank_tol : the factor stops growing once ``trace(G - L L^T) <= rank_tol * M``; since the
         residual is positive semi-definite this also bounds its spectral norm. The registered
         points move about linearly in that error (about 10 * rank_tol * M times the size of
@@ -88,7 +119,7 @@ class NonRigidOptions:
     lam: float = 2.0
     beta: float = 2.0
     low_rank: LowRankChoice = "auto"
-    rank: int = 200
+    rank: int = 0
     rank_tol: float = 1e-9
 
     def __post_init__(self) -> None:
@@ -100,8 +131,8 @@ class NonRigidOptions:
             raise CpdError(f"beta (kernel width) must be > 0, got {self.beta}")
         if self.low_rank not in ("auto", "dense", "low-rank"):
             raise CpdError(f"low_rank must be 'auto', 'dense' or 'low-rank', got {self.low_rank!r}")
-        if isinstance(self.rank, bool) or not isinstance(self.rank, int) or self.rank < 1:
-            raise CpdError(f"rank must be an integer >= 1, got {self.rank!r}")
+        if isinstance(self.rank, bool) or not isinstance(self.rank, int) or self.rank < 0:
+            raise CpdError(f"rank must be an integer >= 0 (0: automatic), got {self.rank!r}")
         if self.rank_tol <= 0.0:
             raise CpdError(f"rank_tol must be > 0, got {self.rank_tol}")
 

@@ -11,6 +11,8 @@ import numpy as np
 
 from tsreg_cli.arrays import FloatArray
 from tsreg_cli.cpd.kernel import gaussian_kernel
+from tsreg_cli.cpd.options import KernelPath
+from tsreg_cli.cpd.sparse import RowSparse
 from tsreg_cli.cpd.validate import as_points
 from tsreg_cli.errors import CpdError
 
@@ -29,13 +31,16 @@ class Normalization:
     """Affine map between input units and the units the EM ran in.
 
     Moving-side points map as ``u = (p - source_mean) / scale``, working results come back as
-    ``v * scale + target_mean``. Without normalisation both means are the target's mean (a
-    shift only) and scale is 1.0; with it, each mean is its own set's and scale is common.
+    ``v * target_scale + target_mean``. Without normalisation both means are the target's mean
+    (a shift only) and both scales are 1.0; with CPD's own, each mean is its own set's and the
+    scale is common; a registration of sets normalised each on its own (the reference CPD's
+    ``cpd_normalize``) composes to two scales.
     """
 
     source_mean: FloatArray  # (D,) mean of Y (or of X when not normalising)
     target_mean: FloatArray  # (D,) mean of X
     scale: float  # 1.0 when the registration did not normalise
+    target_scale: float  # equal to scale unless the sets were normalised each on its own
 
 
 @dataclass(frozen=True)
@@ -93,13 +98,14 @@ class DisplacementField:
             block = u[start : start + rows]
             g = gaussian_kernel(block, self.basis, self.beta)
             moved[start : start + rows] = block + g @ self.coefficients
-        out: FloatArray = moved * norm.scale + norm.target_mean
+        out: FloatArray = moved * norm.target_scale + norm.target_mean
         return out
 
 
 class RigidResult(NamedTuple):
     transformed: FloatArray  # (M, D) Y moved, input units
-    posterior: FloatArray | None  # (M, N), None when not kept
+    posterior: FloatArray | None  # (M, N), None unless EmOptions.keep_posterior
+    correspondence: RowSparse | None  # (N, M), None unless EmOptions asks for it
     sigma2: float  # input units squared
     iterations: int  # M-steps run
     converged: bool  # the tol criterion was met before max_iter
@@ -110,6 +116,7 @@ class RigidResult(NamedTuple):
 class AffineResult(NamedTuple):
     transformed: FloatArray  # (M, D)
     posterior: FloatArray | None  # (M, N)
+    correspondence: RowSparse | None  # (N, M)
     sigma2: float
     iterations: int
     converged: bool
@@ -120,9 +127,13 @@ class AffineResult(NamedTuple):
 class NonRigidResult(NamedTuple):
     transformed: FloatArray  # (M, D)
     posterior: FloatArray | None  # (M, N)
+    correspondence: RowSparse | None  # (N, M)
     sigma2: float
     iterations: int
     converged: bool
     objective: tuple[float, ...]
     transform: DisplacementField
-    low_rank: int  # rank of the kernel approximation used, 0 when dense
+    sigma2_start: float  # the initial sigma2, input units squared
+    low_rank: int  # rank of the kernel approximation used, 0 when dense or identity
+    kernel: KernelPath  # the M-step's kernel: "dense", "low-rank" or "identity" (NonRigidOptions)
+    kernel_bound: float  # upper bound of |G - the kernel used|_2, working units (0: dense)

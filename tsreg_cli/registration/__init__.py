@@ -8,7 +8,7 @@ an outcome to the Registration file (:mod:`tsreg_cli.models.registration`) and b
 command is :mod:`tsreg_cli.commands.register`; the CPD itself is :mod:`tsreg_cli.cpd`.
 """
 
-from tsreg_cli.registration.files import from_model, to_model
+from tsreg_cli.registration.files import check_states, from_model, to_model
 from tsreg_cli.registration.frame import PairFrame, pair_frame
 from tsreg_cli.registration.pair import (
     PairRegistration,
@@ -21,18 +21,22 @@ from tsreg_cli.registration.pair import (
 )
 from tsreg_cli.registration.prealign import IDENTITY, PlanarRigid, planar_alignment
 from tsreg_cli.registration.register import (
+    NodeDigests,
     RegistrationOutcome,
     aligned_turns,
     cartesian_map,
     cartesian_points,
     register_cartesian,
+    register_states,
     register_tangent,
     soft_correspondence,
+    state_digests,
     tangent_pair,
 )
 
 __all__ = [
     "IDENTITY",
+    "NodeDigests",
     "PairFrame",
     "PairRegistration",
     "PlanarRigid",
@@ -40,6 +44,7 @@ __all__ = [
     "aligned_turns",
     "cartesian_map",
     "cartesian_points",
+    "check_states",
     "direction_mismatch",
     "fit_cost",
     "from_model",
@@ -49,9 +54,11 @@ __all__ = [
     "register_aligned",
     "register_cartesian",
     "register_pair",
+    "register_states",
     "register_tangent",
     "runs_backwards",
     "soft_correspondence",
+    "state_digests",
     "tangent_pair",
     "to_model",
 ]

@@ -23,6 +23,7 @@ import numpy as np
 from tsreg_cli.arrays import FloatArray
 from tsreg_cli.cpd import Progress
 from tsreg_cli.cpd.em import no_progress
+from tsreg_cli.cpd.sparse import RowSparse
 from tsreg_cli.models.registration import RegistrationParams, Space
 from tsreg_cli.registration.prealign import IDENTITY, PlanarRigid, planar_alignment
 from tsreg_cli.registration.register import (
@@ -30,6 +31,7 @@ from tsreg_cli.registration.register import (
     aligned_turns,
     register_cartesian,
     register_tangent,
+    state_digests,
 )
 from tsreg_cli.tangent.curve import arc_fractions, check_nodes, to_tangent
 
@@ -42,14 +44,13 @@ class PairRegistration(NamedTuple):
     other_mismatch_deg: float | None  # of the other order, when both were registered
 
 
-def expected_fractions(correspondence: FloatArray, train_nodes: FloatArray) -> FloatArray:
+def expected_fractions(correspondence: RowSparse, train_nodes: FloatArray) -> FloatArray:
     """(N,) the arc-length fraction along the training that each test node corresponds to."""
-    out: FloatArray = correspondence @ arc_fractions(train_nodes)
-    return out
+    return correspondence.times(arc_fractions(train_nodes))
 
 
 def runs_backwards(
-    correspondence: FloatArray, train_nodes: FloatArray, test_nodes: FloatArray
+    correspondence: RowSparse, train_nodes: FloatArray, test_nodes: FloatArray
 ) -> bool:
     """Whether the correspondence (N, M) takes the test's node 0 towards the training's far end:
     the covariance of each test node's fraction with its expected training fraction is < 0."""
@@ -59,7 +60,7 @@ def runs_backwards(
 
 
 def direction_mismatch(
-    train_nodes: FloatArray, test_nodes: FloatArray, correspondence: FloatArray
+    train_nodes: FloatArray, test_nodes: FloatArray, correspondence: RowSparse
 ) -> float:
     """Mean |angle of test node n - (C @ training angles)[n]|, degrees, each wrapped to 180.
 
@@ -68,7 +69,7 @@ def direction_mismatch(
     """
     train_angles = to_tangent(check_nodes(train_nodes)).angles
     test_angles = aligned_turns(to_tangent(check_nodes(test_nodes)).angles, train_angles)
-    diff = test_angles - correspondence @ train_angles
+    diff = test_angles - correspondence.times(train_angles)
     wrapped = (diff + np.pi) % (2.0 * np.pi) - np.pi
     return float(np.degrees(np.mean(np.abs(wrapped))))
 
@@ -79,7 +80,7 @@ def fit_cost(outcome: RegistrationOutcome, train_nodes: int) -> float:
     the objective was not kept, as in a registration read from a file)."""
     if not outcome.objective:
         return float("nan")
-    n = outcome.correspondence.shape[0]
+    n = outcome.matches.shape[0]
     return float(outcome.objective[-1] / n + np.log(train_nodes))
 
 
@@ -105,11 +106,11 @@ def _in_order(
 ) -> PairRegistration:
     if not reverse:
         outcome = _register(space, train, test, params, progress)
-        mismatch = direction_mismatch(train, test, outcome.correspondence)
+        mismatch = direction_mismatch(train, test, outcome.matches)
         return PairRegistration(outcome, False, IDENTITY, mismatch, None)
     outcome = _register(space, train, test[::-1], params, progress)
-    mismatch = direction_mismatch(train, test[::-1], outcome.correspondence)
-    flipped = outcome._replace(correspondence=outcome.correspondence[::-1].copy())
+    mismatch = direction_mismatch(train, test[::-1], outcome.matches)
+    flipped = outcome._replace(matches=outcome.matches.reversed_rows())
     return PairRegistration(flipped, True, IDENTITY, mismatch, None)
 
 
@@ -134,11 +135,11 @@ def register_aligned(
     given = _in_order(space, train, test, params, False, progress)
     if params.orientation == "given":
         return given
-    c = given.outcome.correspondence
+    c = given.outcome.matches
     if space == "cartesian" or params.correspondence == "tsm-rpm":
         if not runs_backwards(c, train, test):
             return given
-        mismatch = direction_mismatch(train, test[::-1], c[::-1])
+        mismatch = direction_mismatch(train, test[::-1], c.reversed_rows())
         return given._replace(reversed=True, mismatch_deg=mismatch)
     other = _in_order(space, train, test, params, True, progress)
     if other.mismatch_deg < given.mismatch_deg:
@@ -162,7 +163,9 @@ def register_pair(
     test = check_nodes(test_nodes, "test nodes")
     alignment = planar_alignment(train, test) if params.prealign else IDENTITY
     moved = alignment.apply(train) if params.prealign else train
-    return register_aligned(space, moved, test, params, progress)._replace(alignment=alignment)
+    pair = register_aligned(space, moved, test, params, progress)
+    digests = state_digests(train, test)
+    return pair._replace(alignment=alignment, outcome=pair.outcome._replace(states=digests))
 
 
 def read_pair(
@@ -176,9 +179,9 @@ def read_pair(
     node order is read from the correspondence's trend (``orientation: auto``)."""
     train = check_nodes(train_nodes, "training nodes")
     test = check_nodes(test_nodes, "test nodes")
-    c = outcome.correspondence
+    c = outcome.matches
     backwards = params.orientation == "auto" and runs_backwards(c, train, test)
-    view, c_view = (test[::-1], c[::-1]) if backwards else (test, c)
+    view, c_view = (test[::-1], c.reversed_rows()) if backwards else (test, c)
     return PairRegistration(
         outcome, backwards, alignment, direction_mismatch(train, view, c_view), None
     )

@@ -2,53 +2,102 @@
 
 The training state is the moving set (M nodes), the test state the fixed one (N nodes); M and N
 may differ. The correspondence ``C`` (N, M) says how much test node n corresponds to training
-node m; each row sums to 1. It is the CPD posterior p(m | x_n) of the final registration,
-renormalised over the training nodes (the outlier share drops out), computed in the log domain
-so that a test node far from every training node still gets a well-defined row.
+node m; each row sums to 1. It is the CPD posterior p(m | x_n) of the final E-step,
+renormalised over the training nodes (the outlier share drops out), kept sparse: entries below
+MIN_WEIGHT of their row are dropped (a row loses at most M * MIN_WEIGHT, 1e-8 at 10,000 nodes),
+except each column's largest, and at most ``max_per_row(N)`` (the largest) are kept per row:
+the whole matrix holds about ENTRY_BUDGET entries at most (12 MiB in memory, ~25 MB of JSON), a
+cap only a blurred correspondence of a large registration reaches (5,000 x 5,000 after 5
+iterations: 280 nodes per row carry weight); ``matches.dropped`` says the most a row lost. A
+test node far from every training node still gets its exact row (the E-step recomputes such
+rows shifted by their largest exponent).
 
 With ``params.normalize`` each set is registered as a copy normalised on its own
-(:mod:`~tsreg_cli.registration.frame`); ``transformed`` and ``sigma2`` are given back in the
-test state's units, while ``field`` stays in the working units (:func:`cartesian_map` rebuilds
-the whole map from the two states).
+(:mod:`~tsreg_cli.registration.frame`); ``moving`` stays in the registered space's own units,
+``transformed`` and ``sigma2`` are given back in the test state's units, and ``field`` carries
+both sets' normalisations, so that it maps any training-side point to the test's units.
 """
 
+import hashlib
 from collections.abc import Callable
+from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
-from scipy.special import softmax
 
 from tsreg_cli.arrays import FloatArray
 from tsreg_cli.cpd import EmOptions, NonRigidOptions, Progress, register_nonrigid
 from tsreg_cli.cpd.em import no_progress
-from tsreg_cli.cpd.result import DisplacementField
+from tsreg_cli.cpd.estep import Capture, expectation, prepare_target
+from tsreg_cli.cpd.result import DisplacementField, NonRigidResult, Normalization
+from tsreg_cli.cpd.sparse import RowSparse
 from tsreg_cli.errors import CpdError, RegistrationError
-from tsreg_cli.models.registration import RegistrationParams, Space
+from tsreg_cli.models.registration import Kernel, RegistrationParams, Space
 from tsreg_cli.models.tangent import TangentScaling
 from tsreg_cli.registration.frame import PairFrame, pair_frame
 from tsreg_cli.tangent.curve import arc_fractions, check_nodes, tangent_points, to_tangent
 
+MIN_WEIGHT = 1e-12
+ENTRY_BUDGET = 1 << 19
+MIN_PER_ROW = 32
+
+
+def max_per_row(N: int) -> int:
+    """Entries kept per row of an N-row correspondence: ENTRY_BUDGET in all, at least 32."""
+    return max(MIN_PER_ROW, ENTRY_BUDGET // max(N, 1))
+
+
+class NodeDigests(NamedTuple):
+    train: str  # SHA-256 hex of the training nodes (float64, row-major)
+    test: str
+
 
 class RegistrationOutcome(NamedTuple):
     space: Space
-    correspondence: FloatArray  # (N, M), rows sum to 1
+    matches: RowSparse  # (N, M) the correspondence, sparse; see ``correspondence``
+    moving: FloatArray  # (M, D) training points as registered, the space's units
     transformed: FloatArray  # (M, D) training points moved onto the test state
     sigma2: float
     iterations: int
     converged: bool
     objective: tuple[float, ...]
     field: DisplacementField  # the fitted map, in the registered space's units
+    kernel: Kernel = "dense"  # the CPD M-step's kernel: dense, low-rank or identity
+    states: NodeDigests | None = None  # the nodes registered, when known
+
+    @property
+    def correspondence(self) -> FloatArray:
+        """The (N, M) correspondence as a dense array (built on each access: O(N M) memory)."""
+        return self.matches.dense()
 
 
-def soft_correspondence(target: FloatArray, moved: FloatArray, sigma2: float) -> FloatArray:
-    """Row-stochastic (N, M) correspondence of target (N, D) to moved (M, D) at variance sigma2."""
-    sq = (
-        np.sum(target * target, axis=1)[:, None]
-        + np.sum(moved * moved, axis=1)[None, :]
-        - 2.0 * target @ moved.T
-    )  # (N, M), without the (N, M, D) difference tensor
-    np.maximum(sq, 0.0, out=sq)
-    return np.asarray(softmax(-sq / (2.0 * max(sigma2, 1e-300)), axis=1), dtype=np.float64)
+def state_digests(train_nodes: FloatArray, test_nodes: FloatArray) -> NodeDigests:
+    """SHA-256 of both states' nodes as float64 little-endian row-major bytes."""
+
+    def digest(nodes: FloatArray) -> str:
+        data = np.ascontiguousarray(nodes, dtype="<f8")
+        return hashlib.sha256(data.tobytes()).hexdigest()
+
+    return NodeDigests(digest(train_nodes), digest(test_nodes))
+
+
+def soft_correspondence(
+    target: FloatArray, moved: FloatArray, sigma2: float, min_weight: float = MIN_WEIGHT
+) -> RowSparse:
+    """Row-stochastic (N, M) correspondence of target (N, D) to moved (M, D) at variance sigma2.
+
+    The same blocked E-step as CPD's, so a registration's correspondence equals this of its
+    result; entries below ``min_weight`` of their row are dropped and the rows renormalised.
+    """
+    stats = expectation(
+        prepare_target(target),
+        moved,
+        max(sigma2, 1e-300),
+        0.0,
+        Capture(min_weight=min_weight, max_per_row=max_per_row(target.shape[0])),
+    )
+    assert stats.correspondence is not None
+    return stats.correspondence
 
 
 def aligned_turns(angles: FloatArray, reference: FloatArray) -> FloatArray:
@@ -63,20 +112,47 @@ def aligned_turns(angles: FloatArray, reference: FloatArray) -> FloatArray:
     return shifted
 
 
-def _em_options(params: RegistrationParams, anneal: bool) -> EmOptions:
-    if anneal:
-        # Annealing from a wide sigma2 only sharpens the right assignment when the two sets
-        # are registered on a common scale: measured in the bend study (README).
-        return EmOptions(
-            w=params.w,
-            max_iter=params.max_iter,
-            tol=params.tol,
-            normalize=True,
-            anneal_rate=params.anneal_rate,
-            sigma2_floor=params.sigma2_floor,
-        )
+def _em_options(params: RegistrationParams, anneal: bool, targets: int) -> EmOptions:
+    # Annealing from a wide sigma2 only sharpens the right assignment when the two sets are
+    # registered on a common scale: measured in the bend study (README).
     return EmOptions(
-        w=params.w, max_iter=params.max_iter, tol=params.tol, normalize=params.normalize
+        w=params.w,
+        max_iter=params.max_iter,
+        tol=params.tol,
+        normalize=True if anneal else params.normalize,
+        anneal_rate=params.anneal_rate if anneal else 1.0,
+        sigma2_floor=params.sigma2_floor if anneal else 0.0,
+        correspondence_min_weight=MIN_WEIGHT,
+        correspondence_max_per_row=max_per_row(targets),
+    )
+
+
+STALLED_SHARE = 0.9
+"""A registration that stops by its tolerance with sigma2 still above this share of its start
+never tightened: the objective moved too little to measure (sets of very different extent, or
+hardly overlapping), and its correspondence is the initial, blurred one. (One that fits ends
+with sigma2 orders of magnitude below its start, the mean squared distance of all pairs.)"""
+
+
+def _refuse_stalled(
+    space: Space,
+    result: NonRigidResult,
+    target: FloatArray,
+    moving: FloatArray,
+    params: RegistrationParams,
+) -> None:
+    share = result.sigma2 / result.sigma2_start if result.sigma2_start > 0 else 0.0
+    if not (result.converged and share > STALLED_SHARE):
+        return
+    objective = result.objective
+    change = abs(objective[-1] - objective[-2]) / max(abs(objective[-1]), 1e-300)
+    raise RegistrationError(
+        f"{space}-space registration stalled: it stopped after {result.iterations} "
+        "iteration(s) because the "
+        f"objective changed by only {change:.1e} (tol {params.tol:g}) "
+        f"while sigma2 is still {share:.0%} of its start ({result.sigma2:.3g}); the training "
+        f"points span {float(np.ptp(moving, axis=0).max()):.4g} and the test points "
+        f"{float(np.ptp(target, axis=0).max()):.4g} units, so they hardly overlap"
     )
 
 
@@ -93,21 +169,25 @@ def _cpd(
         result = register_nonrigid(
             target,
             moving,
-            options=_em_options(params, anneal),
+            options=_em_options(params, anneal, target.shape[0]),
             nonrigid=NonRigidOptions(lam=params.lam, beta=params.beta, low_rank=params.low_rank),
             progress=progress,
         )
     except CpdError as exc:
         raise RegistrationError(f"{space}-space registration: {exc}") from None
+    assert result.correspondence is not None  # asked for by _em_options
+    _refuse_stalled(space, result, target, moving, params)
     return RegistrationOutcome(
         space=space,
-        correspondence=soft_correspondence(target, result.transformed, result.sigma2),
+        matches=result.correspondence,
+        moving=np.asarray(moving, dtype=np.float64),
         transformed=result.transformed,
         sigma2=result.sigma2,
         iterations=result.iterations,
         converged=result.converged,
         objective=result.objective,
         field=result.transform,
+        kernel=result.kernel,
     )
 
 
@@ -118,10 +198,26 @@ def _working_params(params: RegistrationParams, frame: PairFrame) -> Registratio
     return params.model_copy(update={"normalize": False, "sigma2_floor": floor})
 
 
-def _in_test_units(outcome: RegistrationOutcome, frame: PairFrame) -> RegistrationOutcome:
+def _field_in_input_units(field: DisplacementField, frame: PairFrame) -> DisplacementField:
+    """The working-unit field composed with the frame: training input units -> test units."""
+    inner = field.normalization
+    outer = Normalization(
+        source_mean=frame.train_mean + inner.source_mean * frame.train_scale,
+        target_mean=frame.test_mean + inner.target_mean * frame.test_scale,
+        scale=inner.scale * frame.train_scale,
+        target_scale=inner.target_scale * frame.test_scale,
+    )
+    return replace(field, normalization=outer)
+
+
+def _in_test_units(
+    outcome: RegistrationOutcome, frame: PairFrame, train: FloatArray
+) -> RegistrationOutcome:
     return outcome._replace(
+        moving=np.asarray(train, dtype=np.float64),
         transformed=frame.test_out(outcome.transformed),
         sigma2=outcome.sigma2 * frame.test_scale**2,
+        field=_field_in_input_units(outcome.field, frame),
     )
 
 
@@ -144,7 +240,7 @@ def _register_in_frame(
         anneal=anneal,
         progress=progress,
     )
-    return _in_test_units(outcome, frame)
+    return _in_test_units(outcome, frame, train)
 
 
 def cartesian_points(nodes: FloatArray, params: RegistrationParams) -> FloatArray:
@@ -172,22 +268,16 @@ def register_cartesian(
 
 
 def cartesian_map(
-    train_nodes: FloatArray,
-    test_nodes: FloatArray,
-    params: RegistrationParams,
-    field: DisplacementField,
+    params: RegistrationParams, field: DisplacementField
 ) -> Callable[[FloatArray], FloatArray]:
-    """f: the fitted Cartesian map of a registration of these states, on any (K, 3) metres.
+    """f: the fitted Cartesian map of a registration, on any (K, 3) metres.
 
     In ``2d`` the table-plane position moves and every height is kept.
     """
-    train = cartesian_points(check_nodes(train_nodes, "training nodes"), params)
-    test = cartesian_points(check_nodes(test_nodes, "test nodes"), params)
-    frame = pair_frame(test, train, params.normalize)
-    dims = train.shape[1]
+    dims = 2 if params.cartesian == "2d" else 3
 
     def move(points: FloatArray) -> FloatArray:
-        moved = frame.test_out(field.apply(frame.train_in(points[:, :dims])))
+        moved = field.apply(points[:, :dims])
         return moved if dims == points.shape[1] else np.column_stack((moved, points[:, dims:]))
 
     return move
@@ -235,3 +325,21 @@ def register_tangent(
         "tangent", test, train, params, normalize=params.normalize or anneal, anneal=anneal,
         progress=progress,
     )  # fmt: skip
+
+
+def register_states(
+    space: Space,
+    train_nodes: FloatArray,
+    test_nodes: FloatArray,
+    params: RegistrationParams,
+    progress: Progress = no_progress,
+) -> RegistrationOutcome:
+    """Register in the named space; see :func:`register_tangent` and :func:`register_cartesian`.
+
+    progress : called as ``progress(iteration, max_iter)`` after every EM iteration.
+    """
+    if space == "tangent":
+        outcome = register_tangent(train_nodes, test_nodes, params, progress)
+    else:
+        outcome = register_cartesian(train_nodes, test_nodes, params, progress)
+    return outcome._replace(states=state_digests(train_nodes, test_nodes))

@@ -17,7 +17,6 @@ from tsreg_cli.warp.keyframes import (
 from tsreg_cli.warp.reach import (
     ArmReach,
     StepFigures,
-    orientation_line,
     step_figures,
     warp_summary,
 )
@@ -48,7 +47,6 @@ __all__ = [
     "moved_step",
     "nearest_node",
     "numbered_like",
-    "orientation_line",
     "step_figures",
     "tangent_keyframes",
     "tangent_target",

@@ -132,9 +132,9 @@ def _cartesian_shape(
     pair: PairRegistration,
     params: RegistrationParams,
 ) -> _Shape:
-    train_before, train_after = nodes_array(step.before), nodes_array(step.after)
+    train_after = nodes_array(step.after)
     c = pair.outcome.correspondence
-    f = cartesian_map(train_before, nodes_array(test_before), params, pair.outcome.field)
+    f = cartesian_map(params, pair.outcome.field)
     target = cartesian_target(f(train_after), len(test_before.nodes), pair.reversed)
     return _Shape(target, _grasps(step, motions, c), 0, cartesian_keyframes(step, f))
 
@@ -167,9 +167,9 @@ def _pair(
         pair = register_aligned(space, train_before, test, params, reverse=reuse.reverse)
         return aligned, pair._replace(alignment=alignment)
     expected = (test.shape[0], train_before.shape[0])
-    if registration.correspondence.shape != expected:
+    if registration.matches.shape != expected:
         raise WarpError(
-            f"{where}: the registration's correspondence is {registration.correspondence.shape}, "
+            f"{where}: the registration's correspondence is {registration.matches.shape}, "
             f"the states need {expected} (test nodes x training nodes)"
         )
     return aligned, read_pair(registration, train_before, test, params, alignment)
