@@ -1,10 +1,11 @@
 """The baseline process of bench_cpd.py: pycpd on the same files, what a user would write.
 
 ``python pycpd_process.py TRAIN.json TEST.json SPACE ITERATIONS LAM BETA W OUT.npy`` loads both
-NodeSets, builds the same point sets as ``tsreg register --space SPACE`` (tangent: node index *
-10 and the unwrapped segment angle in degrees, test angles shifted by whole turns towards the
-training ones; cartesian: the nodes), runs pycpd's DeformableRegistration for exactly ITERATIONS
-iterations and saves the moved training points. It imports only json, numpy and pycpd.
+NodeSets, builds the same point sets as ``tsreg register --space SPACE`` (tangent: each node's
+arc-length fraction * (M - 1) * 10, M the training's node count, and the unwrapped segment angle
+in degrees, test angles shifted by whole turns towards the training ones; cartesian: the
+nodes), runs pycpd's DeformableRegistration for exactly ITERATIONS iterations and saves the
+moved training points. It imports only json, numpy and pycpd.
 """
 
 import json
@@ -25,8 +26,13 @@ def angles(points: np.ndarray) -> np.ndarray:
     return np.append(a, a[-1])
 
 
-def tangent_points(a: np.ndarray) -> np.ndarray:
-    return np.column_stack([10.0 * np.arange(a.size), np.degrees(a)])
+def fractions(points: np.ndarray) -> np.ndarray:
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+    return s / s[-1]
+
+
+def tangent_points(points: np.ndarray, a: np.ndarray, span: int) -> np.ndarray:
+    return np.column_stack([fractions(points) * (span - 1) * 10.0, np.degrees(a)])
 
 
 def main() -> None:
@@ -35,7 +41,7 @@ def main() -> None:
     if space == "tangent":
         ya, xa = angles(Y), angles(X)
         xa += 2.0 * np.pi * np.round((ya.mean() - xa.mean()) / (2.0 * np.pi))
-        Y, X = tangent_points(ya), tangent_points(xa)
+        Y, X = tangent_points(Y, ya, len(Y)), tangent_points(X, xa, len(Y))
     reg = DeformableRegistration(
         X=X,
         Y=Y,
