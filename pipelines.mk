@@ -74,7 +74,8 @@ $(foreach t,$(UNFOLD_TESTS),$(eval $(call experiment,text/cloth_unfold/$(call na
 # a closed-loop test recording, options the stage recipes above do not take)
 define whole_run
 $(OUT)/$(1)/summary.json: $(foreach r,$(2),$(call rec_files,$(r))) | $(STAMP)
-	$(TSREG) run $(2) --out $$(@D) $(3)
+	@rm -f $$@
+	$(TSREG) run $(2) --out $$(@D) $(3) || test -s $$@  # exit 1: a space fails, the folder is whole
 endef
 
 STRAIGHTEN_TRAINS := $(SAMPLE)/rope_straighten/train.bag $(SAMPLE)/rope_straighten/train_2.bag

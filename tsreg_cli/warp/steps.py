@@ -28,7 +28,7 @@ from tsreg_cli.models.registration import RegistrationParams, Space
 from tsreg_cli.models.warp import RigidAlignment, Warp, WarpStep
 from tsreg_cli.registration.pair import PairRegistration, read_pair, register_aligned
 from tsreg_cli.registration.prealign import IDENTITY, PlanarRigid, planar_alignment
-from tsreg_cli.registration.register import RegistrationOutcome, cartesian_map
+from tsreg_cli.registration.register import RegistrationOutcome, cartesian_map, state_digests
 from tsreg_cli.warp.keyframes import (
     ArmMotion,
     arm_motions,
@@ -165,7 +165,8 @@ def _pair(
     registration = reuse.registration
     if registration is None:
         pair = register_aligned(space, train_before, test, params, reverse=reuse.reverse)
-        return aligned, pair._replace(alignment=alignment)
+        outcome = pair.outcome._replace(states=state_digests(original, test))
+        return aligned, pair._replace(alignment=alignment, outcome=outcome)
     expected = (test.shape[0], train_before.shape[0])
     if registration.matches.shape != expected:
         raise WarpError(
