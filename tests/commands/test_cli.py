@@ -9,6 +9,7 @@ import typer
 from typer.testing import CliRunner
 
 from tsreg_cli.cli import COMMAND_PANELS, app
+from tsreg_cli.commands._common import PlainProgress
 from tsreg_cli.commands._params import NAMES, REGISTRATION_PANEL
 
 runner = CliRunner()
@@ -94,3 +95,16 @@ def test_root_help_imports_no_numerical_library() -> None:
 def test_command_help_imports_nothing_of_the_core(command: str) -> None:
     # Typer (0.2x) itself validates parameters with pydantic once a sub-command is built
     assert [m for m in _imported_by_help(command, "--help") if m != "pydantic"] == []
+
+
+def test_progress_without_a_terminal_is_a_plain_line_every_ten_seconds(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    times = iter([0.0, 3.0, 9.9, 10.0, 12.0, 20.5])
+    update = PlainProgress("CPD iterations", lambda: next(times))
+    for done in range(1, 6):
+        update(done, 100)
+    assert capsys.readouterr().err.splitlines() == [
+        "CPD iterations: 3/100 (10 s)",
+        "CPD iterations: 5/100 (20 s)",
+    ]

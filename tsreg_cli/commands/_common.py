@@ -161,11 +161,35 @@ def info(message: str) -> None:
     typer.echo(message, err=True)
 
 
+PLAIN_PROGRESS_EVERY_S = 10.0
+"""Without a terminal (a Makefile, a batch log) progress is a plain line this often, at most."""
+
+
+class PlainProgress:
+    """The core's callback for a log: ``description: done/total (elapsed)`` on stderr, no more
+    often than ``every`` seconds; a job shorter than that prints nothing."""
+
+    def __init__(
+        self, description: str, clock: Callable[[], float], every: float = PLAIN_PROGRESS_EVERY_S
+    ) -> None:
+        self._description, self._clock, self._every = description, clock, every
+        self._start = self._last = clock()
+
+    def __call__(self, done: int, total: int) -> None:
+        now = self._clock()
+        if now - self._last >= self._every:
+            self._last = now
+            typer.echo(f"{self._description}: {done}/{total} ({now - self._start:.0f} s)", err=True)
+
+
 @contextmanager
 def progress_bar(description: str, total: int) -> Iterator[ProgressCallback]:
-    """A progress bar on stderr (only when stderr is a terminal); yields the core's callback."""
+    """A progress bar on stderr when it is a terminal, else a plain line every 10 s (see
+    :class:`PlainProgress`); yields the core's callback."""
     if not sys.stderr.isatty():
-        yield lambda done, total: None
+        import time
+
+        yield PlainProgress(description, time.monotonic)
         return
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
