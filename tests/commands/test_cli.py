@@ -47,7 +47,7 @@ def test_registration_options_have_their_own_panel(command: str) -> None:
     params = group.commands[command].params
     panelled = {p.name for p in params if getattr(p, "rich_help_panel", None) == REGISTRATION_PANEL}
     assert panelled == set(NAMES)
-    assert len(NAMES) == 13
+    assert len(NAMES) == 15  # ... --tangent and --pitch-scale: the 3-D tangent space
     text = _help(command, "--help")
     start = text.index(f"─ {REGISTRATION_PANEL} ")
     end = text.index("╰", start)

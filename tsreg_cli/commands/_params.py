@@ -43,6 +43,12 @@ class OrientationChoice(StrEnum):
     given = "given"
 
 
+class TangentDimsChoice(StrEnum):
+    auto = "auto"
+    planar = "planar"
+    spatial = "spatial"
+
+
 class LowRankChoice(StrEnum):
     auto = "auto"
     dense = "dense"
@@ -117,6 +123,22 @@ REGISTRATION_OPTIONS: tuple[tuple[str, Any, Any], ...] = (
     ("index_scale", _option(float, "--index-scale", f"{INDEX_SCALE_HELP} (tangent space)"), 10.0),
     ("angle_scale", _option(float, "--angle-scale", f"{ANGLE_SCALE_HELP} (tangent space)"), 1.0),
     (
+        "pitch_scale",
+        _option(float, "--pitch-scale", "3-D tangent z = pitch in degrees * this (tangent space)"),
+        1.0,
+    ),
+    (
+        "tangent",
+        _option(
+            TangentDimsChoice,
+            "--tangent",
+            "tangent space in the plane (planar: index, yaw, the test's heights kept; the "
+            "paper), in 3-D (spatial: index, yaw, pitch, 3-D lengths), or auto: spatial only "
+            "where a state is layered or leaves the table plane",
+        ),
+        TangentDimsChoice.auto,
+    ),
+    (
         "cartesian",
         _option(
             CartesianChoice,
@@ -152,7 +174,7 @@ NAMES = tuple(name for name, _, _ in REGISTRATION_OPTIONS)
 
 def option_value(params: "RegistrationParams", name: str) -> Any:
     """The value of registration option ``name`` (``lam``, ``index_scale``...) in ``params``."""
-    if name in ("index_scale", "angle_scale"):
+    if name in ("index_scale", "angle_scale", "pitch_scale"):
         return getattr(params.scaling, name)
     return getattr(params, name)
 
@@ -256,7 +278,9 @@ def build_params(values: "Mapping[str, Any]") -> "RegistrationParams":
 
     try:
         scaling = TangentScaling(
-            index_scale=values["index_scale"], angle_scale=values["angle_scale"]
+            index_scale=values["index_scale"],
+            angle_scale=values["angle_scale"],
+            pitch_scale=values["pitch_scale"],
         )
         return RegistrationParams(
             lam=values["lam"],
@@ -271,6 +295,7 @@ def build_params(values: "Mapping[str, Any]") -> "RegistrationParams":
             cartesian=CartesianChoice(values["cartesian"]).value,
             orientation=OrientationChoice(values["orientation"]).value,
             prealign=values["prealign"],
+            tangent=TangentDimsChoice(values["tangent"]).value,
         )
     except ValidationError as err:
         problems = "; ".join(

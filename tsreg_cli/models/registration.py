@@ -11,6 +11,7 @@ Space = Literal["tangent", "cartesian"]
 Correspondence = Literal["posterior", "annealed", "tsm-rpm"]
 CartesianDims = Literal["2d", "3d"]
 Orientation = Literal["auto", "given"]
+TangentDims = Literal["auto", "planar", "spatial"]
 
 MAX_ITERATIONS = 1_000_000
 # Kernel widths, weights and scales beyond these break the arithmetic (beta**2 under- or
@@ -81,6 +82,15 @@ class RegistrationParams(TsregModel):
         ),
     )
     scaling: TangentScaling = TangentScaling()
+    tangent: TangentDims = Field(
+        "auto",
+        description=(
+            "tangent space: planar registers (index, yaw) and copies the test's heights (the "
+            "paper); spatial registers (index, yaw, pitch) and integrates 3-D segment lengths, so "
+            "lifted, draped and folded shapes keep their heights; auto is spatial only where a "
+            "state is layered or leaves the table plane (tsreg_cli.tangent.spatial.needs_height)"
+        ),
+    )
     cartesian: CartesianDims = Field(
         "2d",
         description=(

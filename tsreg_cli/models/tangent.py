@@ -24,6 +24,13 @@ class TangentScaling(TsregModel):
     angle_scale: float = Field(
         1.0, ge=1e-6, le=1e6, description="y of node i is its angle in degrees * angle_scale"
     )
+    pitch_scale: float = Field(
+        1.0,
+        ge=1e-6,
+        le=1e6,
+        description="3-D tangent space: z of node i is its pitch above the table plane in degrees "
+        "* pitch_scale (equal to angle_scale: a degree of pitch weighs what a degree of yaw does)",
+    )
 
 
 class TangentSet(TsregModel):

@@ -26,6 +26,7 @@ from tsreg_cli.errors import CpdError, RegistrationError
 from tsreg_cli.models.registration import RegistrationParams, Space
 from tsreg_cli.models.tangent import TangentScaling
 from tsreg_cli.registration.frame import PairFrame, pair_frame
+from tsreg_cli.registration.spatial import spatial_pair, uses_height
 from tsreg_cli.tangent.curve import arc_fractions, check_nodes, tangent_points, to_tangent
 
 
@@ -224,12 +225,17 @@ def register_tangent(
 
     ``params.correspondence`` picks how: the paper's CPD posterior of the tangent point sets,
     the same with sigma2 annealed to a floor (always of normalised copies), or (TSM-RPM) the
-    Cartesian registration's correspondence, of which only the angles are then used.
+    Cartesian registration's correspondence, of which only the angles are then used. The
+    point sets are (index, yaw), or (index, yaw, pitch) where ``params.tangent`` asks for height
+    (:func:`~tsreg_cli.registration.spatial.uses_height`).
     """
     if params.correspondence == "tsm-rpm":
         cart = register_cartesian(train_nodes, test_nodes, params, progress)
         return cart._replace(space="tangent")
-    train, test = tangent_pair(train_nodes, test_nodes, params.scaling)
+    if uses_height(params, train_nodes, test_nodes):
+        train, test = spatial_pair(train_nodes, test_nodes, params.scaling)
+    else:
+        train, test = tangent_pair(train_nodes, test_nodes, params.scaling)
     anneal = params.correspondence == "annealed"
     return _register_in_frame(
         "tangent", test, train, params, normalize=params.normalize or anneal, anneal=anneal,

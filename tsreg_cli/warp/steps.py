@@ -2,7 +2,9 @@
 
 Tangent space: the test target's angles are ``C @ train_after_angles`` integrated from an anchor
 node of the test state with the test state's own segment lengths and heights, so the target is
-exactly as long as the test object. A gripper grasps at its grasp node on the test state and
+exactly as long as the test object; where a state is layered or leaves the table plane
+(``params.tangent``), yaws and pitches are integrated with the 3-D segment lengths instead and the
+target takes the training's heights. A gripper grasps at its grasp node on the test state and
 places at the same node on the target; its other key frames keep their offsets from those two,
 turned by the change of the rope angle at the node.
 
@@ -29,6 +31,7 @@ from tsreg_cli.models.warp import RigidAlignment, Warp, WarpStep
 from tsreg_cli.registration.pair import PairRegistration, read_pair, register_aligned
 from tsreg_cli.registration.prealign import IDENTITY, PlanarRigid, planar_alignment
 from tsreg_cli.registration.register import RegistrationOutcome, cartesian_map
+from tsreg_cli.registration.spatial import uses_height
 from tsreg_cli.warp.keyframes import (
     ArmMotion,
     arm_motions,
@@ -36,7 +39,14 @@ from tsreg_cli.warp.keyframes import (
     moved_step,
     tangent_keyframes,
 )
-from tsreg_cli.warp.target import AnchorRule, anchor_position, choose_anchor, tangent_target
+from tsreg_cli.warp.target import (
+    AnchorRule,
+    anchor_position,
+    choose_anchor,
+    spatial_anchor_position,
+    spatial_target,
+    tangent_target,
+)
 
 
 def nearest_node(nodes: FloatArray, point: FloatArray) -> int:
@@ -88,6 +98,7 @@ def _tangent_shape(
     test_before: NodeSet,
     pair: PairRegistration,
     anchor_rule: AnchorRule,
+    params: RegistrationParams,
 ) -> _Shape:
     """Target, grasps, anchor and key frames in tangent space; a reversed test is worked on
     numbered from the training's end and the indices are given back in its own order."""
@@ -102,8 +113,12 @@ def _tangent_shape(
     grasp = _grasps(step, motions, c)
     travel = np.linalg.norm(train_after - train_before, axis=1)
     anchor = choose_anchor(rule, view, grasp, travel)
-    at = anchor_position(view, anchor, c, train_before, train_after)
-    target = tangent_target(test, c, train_after, anchor, at)
+    if uses_height(params, train_before, train_after, test):
+        at = spatial_anchor_position(view, anchor, c, train_before, train_after)
+        target = spatial_target(test, c, train_after, anchor, at)
+    else:
+        at = anchor_position(view, anchor, c, train_before, train_after)
+        target = tangent_target(test, c, train_after, anchor, at)
     keyframes = tangent_keyframes(step, motions, grasp, test, target)
     if not pair.reversed:
         return _Shape(target, grasp, anchor, keyframes)
@@ -195,7 +210,7 @@ def warp_step(
     reuse = _Reuse(registration, reverse)
     aligned, pair = _pair(space, step, nodes_array(test_before), params, reuse, where)
     if space == "tangent":
-        shape = _tangent_shape(aligned, motions, test_before, pair, anchor_rule)
+        shape = _tangent_shape(aligned, motions, test_before, pair, anchor_rule, params)
     else:
         shape = _cartesian_shape(aligned, motions, test_before, pair, params)
     reg = pair.outcome

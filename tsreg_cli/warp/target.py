@@ -2,7 +2,8 @@
 
 The target's angles are ``C @ train_after_angles``, integrated from an anchor node of the test
 state with the test state's own segment lengths and heights, so the target is exactly as long as
-the test object.
+the test object. Where the states need height (3-D tangent space, ``spatial_target``) the
+yaws and pitches are integrated with the test's 3-D segment lengths instead.
 """
 
 from typing import Literal
@@ -13,6 +14,7 @@ from tsreg_cli.arrays import FloatArray
 from tsreg_cli.errors import WarpError
 from tsreg_cli.models.nodes import Arm, NodeSet
 from tsreg_cli.tangent.curve import integrate, to_tangent
+from tsreg_cli.tangent.spatial import integrate_spatial, to_spatial
 
 AnchorRule = Literal["auto", "pinned", "far-end", "least-travel"] | int
 """Integration anchor: ``pinned`` = the first pinned node (an error when none is); ``far-end`` =
@@ -81,4 +83,37 @@ def anchor_position(
         return here
     m = int(np.argmax(correspondence[anchor]))
     shift: FloatArray = train_after[m, :2] - train_before[m, :2]
+    return here + shift
+
+
+def spatial_target(
+    test_before: FloatArray,
+    correspondence: FloatArray,
+    train_after: FloatArray,
+    anchor: int,
+    anchor_at: FloatArray,
+) -> FloatArray:
+    """Target nodes (N, 3), metres, in 3-D tangent space: yaws and pitches C @ those of the
+    training after-state, integrated from ``anchor`` (placed at ``anchor_at`` (3,)) with the test
+    state's 3-D segment lengths, so the target is exactly as long as the test object and takes
+    the training's height profile (a layer laid on another, a lifted end, a rope over a box)."""
+    after = to_spatial(train_after)
+    lengths = to_spatial(test_before).segment_lengths
+    yaw, pitch = correspondence @ after.yaw, correspondence @ after.pitch
+    return integrate_spatial(yaw, pitch, lengths, anchor, anchor_at)
+
+
+def spatial_anchor_position(
+    state: NodeSet,
+    anchor: int,
+    correspondence: FloatArray,
+    train_before: FloatArray,
+    train_after: FloatArray,
+) -> FloatArray:
+    """(3,) metres: a pinned anchor stays; any other moves (height too) as its training node."""
+    here = np.asarray(state.nodes[anchor], dtype=np.float64)
+    if anchor in state.pinned:
+        return here
+    m = int(np.argmax(correspondence[anchor]))
+    shift: FloatArray = train_after[m] - train_before[m]
     return here + shift
