@@ -56,8 +56,11 @@ def _step(before: np.ndarray, after: np.ndarray) -> Step:
             ("release", end, "open"),
         )
     ]
-    state = lambda n: NodeSet(nodes=[tuple(map(float, p)) for p in n], pinned=[0])  # noqa: E731
-    return Step(before=state(before), after=state(after), keyframes=frames)
+    return Step(before=_state(before), after=_state(after), keyframes=frames)
+
+
+def _state(nodes: np.ndarray) -> NodeSet:
+    return NodeSet(nodes=[(float(x), float(y), float(z)) for x, y, z in nodes], pinned=[0])
 
 
 @pytest.mark.parametrize("n_test", [40, 57])
@@ -66,7 +69,7 @@ def test_a_lifted_end_is_warped_lifted_at_the_test_length(n_test: int) -> None:
     train_after = _lift(train_before, 0.12, 25)
     test = arc_rope(30.0, 0.62, n_test)
     demo = Demonstration(steps=[_step(train_before, train_after)])
-    start = NodeSet(nodes=[tuple(map(float, p)) for p in test], pinned=[0])
+    start = _state(test)
     params = RegistrationParams()
     spatial = warp_demonstration(demo, start, "tangent", params=params)[0].steps[0]
     planar = warp_demonstration(
