@@ -266,7 +266,7 @@ def play_back(
     motions = _sample(traces, cell, dt)
     names = {arm: trace.program for arm, trace in traces.items()}
     clearances = collisions(cell, motions.samples, names, dt)
-    model = object_model(start, cell, lazy=lazy)
+    model = object_model(start, cell, lazy=lazy, target=goal.targets[-1])
     scene = start_scene(start, _tcp_at_start(motions.samples))
     walked = walk(model, scene, motions.samples, traces, dt=dt, progress=progress)
     stretch_at, beyond = beyond_tolerance(cell, start.kind, walked.scene, traces, motions.samples)

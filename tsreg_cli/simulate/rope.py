@@ -11,6 +11,12 @@ moves a fraction ``bending`` towards the midpoint of its neighbours.
 The rope cannot stretch, so how much the grippers *demand* is measured from the held nodes alone,
 see :func:`demanded_ratio`. The state is plain Python lists: at 50-60 nodes a sequential sweep in
 lists is several times faster than the same sweep over numpy scalars.
+
+With ``layers`` (the 3-D model, for goals that leave the table plane) the object also rests on
+itself: gravity lowers a node no lower than one diameter above any part of the object under it
+(a layer laid on another stays on it, a crossing stays over), and friction holds resting nodes:
+a part lifted by a gripper hangs from it down to the first resting node it reaches (the fold
+line), and the resting nodes beyond stay where they lie instead of being dragged along.
 """
 
 import itertools
@@ -31,6 +37,7 @@ class RopeParams(NamedTuple):
     table_z: float
     bending: float = 0.15
     slip: float = 1e-4  # metres a node must be dragged before bending acts on it
+    layers: bool = False  # the 3-D model: layers rest on layers, a cloth edge peels (see step)
 
 
 class RopeState(NamedTuple):
@@ -104,15 +111,76 @@ def _sweeps(s: RopeState, p: RopeParams, fixed: list[bool], rounds: int) -> None
             break
 
 
+RESTING = 1e-4
+"""Metres above its support within which a node rests on it (and friction holds it)."""
+
+
+def _hanging(
+    s: RopeState,
+    p: RopeParams,
+    held: dict[int, tuple[float, float, float]],
+    h: int,
+    step_dir: int,
+    resting: list[bool],
+) -> range:
+    """The nodes hanging from held node ``h`` towards ``step_dir``: those before the first
+    resting node within reach of it along the object (its fold line), or up to the next held
+    node or the end when none is."""
+    n = len(s.x)
+    arc = 0.0
+    k = h + step_dir
+    while 0 <= k < n and k not in held:
+        arc += p.rest[min(k, k - step_dir)]
+        if resting[k] and math.dist(held[h], (s.x[k], s.y[k], s.z[k])) <= arc:
+            break
+        k += step_dir
+    return range(h + step_dir, k, step_dir)
+
+
+def _friction_held(
+    s: RopeState, p: RopeParams, held: dict[int, tuple[float, float, float]]
+) -> list[int]:
+    """Nodes that friction holds where they rest while grippers lift the object: every resting
+    node except those hanging from a held node (a lifted part peels off the table only up to the
+    first resting node it reaches; the rest stays put)."""
+    floors = supports(s, p).tolist()
+    resting = [z <= f + RESTING for z, f in zip(s.z, floors, strict=True)]
+    free = set(held)
+    for h in held:
+        for step_dir in (-1, 1):
+            free.update(_hanging(s, p, held, h, step_dir, resting))
+    return [i for i, r in enumerate(resting) if r and i not in free]
+
+
+NEAR_ALONG = 3
+"""Nodes this close along the object are neighbours, not layers: they never hold each other up."""
+
+
+def supports(s: RopeState, p: RopeParams) -> FloatArray:
+    """(n,) the lowest height each node may rest at: the table, or one diameter above the highest
+    node of another part of the object under it (in the table plane within a diameter, lower)."""
+    nodes = s.array()
+    floor = np.full(len(nodes), p.table_z + p.radius)
+    diameter = 2.0 * p.radius
+    xy = nodes[:, :2]
+    near = np.linalg.norm(xy[:, None, :] - xy[None, :, :], axis=2) < diameter
+    index = np.arange(len(nodes))
+    near &= np.abs(index[:, None] - index[None, :]) >= NEAR_ALONG
+    near &= nodes[None, :, 2] < nodes[:, None, 2]
+    under = np.where(near, nodes[None, :, 2] + diameter, -np.inf).max(axis=1)
+    out: FloatArray = np.maximum(floor, under)
+    return out
+
+
 def _drop(s: RopeState, p: RopeParams, fixed: list[bool]) -> None:
     """Lower free nodes as far as their neighbours and the table allow (z only)."""
     x, y, z = s
     n = len(x)
-    floor = p.table_z + p.radius
+    floors = supports(s, p).tolist() if p.layers else [p.table_z + p.radius] * n
     for i in range(n):
         if fixed[i]:
             continue
-        low = floor
+        low = floors[i]
         if i > 0:
             dxy2 = (x[i] - x[i - 1]) ** 2 + (y[i] - y[i - 1]) ** 2
             low = max(low, z[i - 1] - math.sqrt(max(p.rest[i - 1] ** 2 - dxy2, 0.0)))
@@ -163,6 +231,9 @@ def step(
     for node, (hx, hy, hz) in held.items():
         s.x[node], s.y[node], s.z[node] = hx, hy, hz
         fixed[node] = True
+    if params.layers:
+        for node in _friction_held(s, params, held):
+            fixed[node] = True
     _taut(s, params, held)
     _sweeps(s, params, fixed, 1)
     _drop(s, params, fixed)

@@ -16,6 +16,7 @@ from tsreg_cli.arrays import FloatArray
 from tsreg_cli.models.cell import Arm, Cell
 from tsreg_cli.models.nodes import NodeSet
 from tsreg_cli.simulate.rope import (
+    TAUT,
     RopeParams,
     RopeState,
     demanded_ratio,
@@ -24,6 +25,7 @@ from tsreg_cli.simulate.rope import (
     settle,
     step,
 )
+from tsreg_cli.tangent.spatial import needs_height
 
 Held = dict[int, tuple[float, float, float]]
 """Node -> the position (metres, world) a gripper or a pin holds it at."""
@@ -48,6 +50,7 @@ class ObjectModel(NamedTuple):
     max_move: float  # metres a held node moves at most in one rope step
     lazy_move: float  # metres the grippers travel before the rope is brought up to date
     lazy: bool  # False: bring it up to date at every sample
+    target: FloatArray  # (n, 3) the shape the plan leaves the object in, metres (compression)
 
 
 class Scene(NamedTuple):
@@ -60,20 +63,30 @@ class Scene(NamedTuple):
     compression: Worst  # largest 1 - that ratio when a gripper released a cloth edge
 
 
-def object_model(start: NodeSet, cell: Cell, *, lazy: bool) -> ObjectModel:
-    """The object ``start`` at rest, on the cell's table, gripped within the capture radius."""
+def object_model(
+    start: NodeSet, cell: Cell, *, lazy: bool, target: NodeSet | None = None
+) -> ObjectModel:
+    """The object ``start`` at rest, on the cell's table, gripped within the capture radius.
+
+    target : the shape the plan is to leave it in (default: as it lies). Where it or ``start``
+    is layered or leaves the table plane (:func:`~tsreg_cli.tangent.spatial.needs_height`) the
+    object is played back in the 3-D model (:mod:`tsreg_cli.simulate.rope`).
+    """
     nodes = np.array(start.nodes, dtype=float)
+    goal = nodes if target is None else np.array(target.nodes, dtype=float)
+    layers = needs_height(nodes) or needs_height(goal)
     rest = rest_lengths(nodes)
     pinned = {i: (nodes[i, 0], nodes[i, 1], nodes[i, 2]) for i in start.pinned}
     return ObjectModel(
         kind=start.kind,
-        params=RopeParams(rest, cell.rope_radius, cell.workspace.table_z),
+        params=RopeParams(rest, cell.rope_radius, cell.workspace.table_z, layers=layers),
         cumulative=np.concatenate([[0.0], np.cumsum(rest)]),
         pinned=pinned,
         capture_radius=cell.tolerances.capture_radius,
         max_move=min(rest),
         lazy_move=0.5 * min(rest),
         lazy=lazy,
+        target=goal,
     )
 
 
@@ -152,11 +165,17 @@ def close_gripper(
 
 
 def _least_ratio(model: ObjectModel, held: Held) -> float:
-    """Smallest distance / arc length over consecutive held nodes."""
-    return min(
-        math.dist(held[a], held[b]) / float(model.cumulative[b] - model.cumulative[a])
-        for a, b in itertools.pairwise(sorted(held))
-    )
+    """Smallest distance / arc length over consecutive held nodes; in the 3-D model each over the
+    same ratio in the target where the target brings them nearer than their arc length (a fold
+    lays one corner near the other: that is no compression of the edge)."""
+    target = model.target
+    ratios = []
+    for a, b in itertools.pairwise(sorted(held)):
+        arc = float(model.cumulative[b] - model.cumulative[a])
+        wanted = min(float(np.linalg.norm(target[b] - target[a])) / arc, 1.0)
+        planned = wanted if model.params.layers and wanted < TAUT else 1.0
+        ratios.append(math.dist(held[a], held[b]) / arc / planned)
+    return min(ratios)
 
 
 def open_gripper(
