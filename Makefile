@@ -13,7 +13,7 @@ OUT ?= out
 help:
 	@echo "make demo        - set up and run the rope straightening on the shipped sample data"
 	@echo "make test        - set up and run lint, type checks and the whole test suite"
-	@echo "make experiments - the paper's experiments, both spaces (straighten, knot, unfold)"
+	@echo "make experiments - the paper's experiments, both spaces (straighten, knot, unfold, fold)"
 	@echo "make bench       - benchmarks (ratios against baselines measured in the same run)"
 
 # open3d needs libusb-1.0 at import time; install it when missing (we run as root on Debian).

@@ -57,6 +57,7 @@ endef
 STRAIGHTEN_TESTS := test_1 test_2.mcap test_3
 KNOT_TESTS := test
 UNFOLD_TESTS := test_rotated.bag test_wide test_narrow
+FOLD_TESTS := test_small.mcap test_large test_turned
 
 name = $(basename $(1))
 $(eval $(call training,rope_straighten,$(SAMPLE)/rope_straighten/train.bag,$(SAMPLE)/rope_straighten/extract.yaml))
@@ -65,6 +66,14 @@ $(eval $(call training,cloth_unfold,$(SAMPLE)/cloth_unfold/train.mcap,$(SAMPLE)/
 $(foreach t,$(STRAIGHTEN_TESTS),$(eval $(call experiment,rope_straighten/$(call name,$(t)),$(SAMPLE)/rope_straighten/train.bag,$(SAMPLE)/rope_straighten/$(t),$(SAMPLE)/rope_straighten/extract.yaml)))
 $(foreach t,$(KNOT_TESTS),$(eval $(call experiment,rope_knot/$(call name,$(t)),$(SAMPLE)/rope_knot/train.bag,$(SAMPLE)/rope_knot/$(t),$(SAMPLE)/rope_knot/extract.yaml)))
 $(foreach t,$(UNFOLD_TESTS),$(eval $(call experiment,cloth_unfold/$(call name,$(t)),$(SAMPLE)/cloth_unfold/train.mcap,$(SAMPLE)/cloth_unfold/$(t),$(SAMPLE)/cloth_unfold/extract.yaml)))
+# Cloth folding: the extractor does not yet follow the folded, two-layer edge of the training's
+# last state, so the training is the recording's perfect extraction (sample_data/cloth_fold/
+# train.truth/, written by `tsreg sample`); the test cloths are extracted from their recordings.
+FOLD_TRUTH := $(SAMPLE)/cloth_fold/train.truth
+$(OUT)/cloth_fold/train/demo.json: $(wildcard $(FOLD_TRUTH)/*.json) | $(STAMP)
+	mkdir -p $(@D) && cp $(FOLD_TRUTH)/*.json $(@D)/
+	$(call tangents,$(@D))
+$(foreach t,$(FOLD_TESTS),$(eval $(call experiment,cloth_fold/$(call name,$(t)),$(FOLD_TRUTH),$(SAMPLE)/cloth_fold/$(t),$(SAMPLE)/cloth_fold/extract.yaml)))
 # the same pairs with the paper's text read literally
 $(foreach t,$(STRAIGHTEN_TESTS),$(eval $(call experiment,text/rope_straighten/$(call name,$(t)),$(SAMPLE)/rope_straighten/train.bag,$(SAMPLE)/rope_straighten/$(t),$(SAMPLE)/rope_straighten/extract.yaml,$(TEXT_FLAGS),$(TEXT_CARTESIAN))))
 $(foreach t,$(KNOT_TESTS),$(eval $(call experiment,text/rope_knot/$(call name,$(t)),$(SAMPLE)/rope_knot/train.bag,$(SAMPLE)/rope_knot/$(t),$(SAMPLE)/rope_knot/extract.yaml,$(TEXT_FLAGS),$(TEXT_CARTESIAN))))
@@ -86,11 +95,12 @@ $(eval $(call whole_run,rope_knot/test_loop-open,$(SAMPLE)/rope_knot/train.bag $
 STRAIGHTEN_RUNS := $(foreach t,$(STRAIGHTEN_TESTS),$(OUT)/rope_straighten/$(call name,$(t)))
 KNOT_RUNS := $(foreach t,$(KNOT_TESTS),$(OUT)/rope_knot/$(call name,$(t)))
 UNFOLD_RUNS := $(foreach t,$(UNFOLD_TESTS),$(OUT)/cloth_unfold/$(call name,$(t)))
+FOLD_RUNS := $(foreach t,$(FOLD_TESTS),$(OUT)/cloth_fold/$(call name,$(t)))
 TEXT_RUNS := $(addprefix $(OUT)/text/,$(patsubst $(OUT)/%,%,$(STRAIGHTEN_RUNS) $(KNOT_RUNS) $(UNFOLD_RUNS)))
 DEMO_RUNS := $(foreach t,$(STRAIGHTEN_TESTS),$(OUT)/demos/rope_straighten/$(call name,$(t)))
 PREALIGN_RUNS := $(foreach t,$(STRAIGHTEN_TESTS),$(OUT)/prealign/rope_straighten/$(call name,$(t)))
 LOOP_RUNS := $(OUT)/rope_knot/test_loop $(OUT)/rope_knot/test_loop-open
-ALL_RUNS := $(STRAIGHTEN_RUNS) $(KNOT_RUNS) $(UNFOLD_RUNS) $(TEXT_RUNS) $(DEMO_RUNS) $(PREALIGN_RUNS) $(LOOP_RUNS)
+ALL_RUNS := $(STRAIGHTEN_RUNS) $(KNOT_RUNS) $(UNFOLD_RUNS) $(FOLD_RUNS) $(TEXT_RUNS) $(DEMO_RUNS) $(PREALIGN_RUNS) $(LOOP_RUNS)
 
 $(OUT)/straighten.md: $(addsuffix /summary.json,$(STRAIGHTEN_RUNS))
 	$(TSREG) report $(STRAIGHTEN_RUNS) --out $@
@@ -98,12 +108,15 @@ $(OUT)/knot.md: $(addsuffix /summary.json,$(KNOT_RUNS) $(LOOP_RUNS))
 	$(TSREG) report $(KNOT_RUNS) $(LOOP_RUNS) --out $@
 $(OUT)/unfold.md: $(addsuffix /summary.json,$(UNFOLD_RUNS))
 	$(TSREG) report $(UNFOLD_RUNS) --out $@
+$(OUT)/fold.md: $(addsuffix /summary.json,$(FOLD_RUNS))
+	$(TSREG) report $(FOLD_RUNS) --out $@
 $(OUT)/REPORT.md: $(addsuffix /summary.json,$(ALL_RUNS))
 	$(TSREG) report $(ALL_RUNS) --out $@
 
-.PHONY: straighten knot unfold experiments
+.PHONY: straighten knot unfold fold experiments
 straighten: $(OUT)/straighten.md
 knot: $(OUT)/knot.md
 unfold: $(OUT)/unfold.md
+fold: $(OUT)/fold.md
 experiments: $(OUT)/REPORT.md
 	@echo "report: $(OUT)/REPORT.md"

@@ -1,11 +1,14 @@
 """`tsreg sample`: write the sample recordings (seeded, deterministic) with their sidecars."""
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from tsreg_cli.commands._common import info, progress_bar, reports_errors
+
+if TYPE_CHECKING:
+    from tsreg_cli.sample.scenes import ScenePlan
 
 
 @reports_errors("sample", out="collection")
@@ -18,10 +21,12 @@ def sample(
         ),
     ] = None,
 ) -> None:
-    """Render the rope straightening, rope knotting and cloth unfolding recordings into OUT.
+    """Render the rope straightening, rope knotting, cloth unfolding and cloth folding recordings
+    into OUT.
 
     Every recording gets a ground-truth sidecar NAME.truth.json (true nodes of each state) and
-    every group an extract.yaml matching its scene.
+    every group an extract.yaml matching its scene; the cloth folding training also NAME.truth/,
+    the demonstration and states as a perfect extraction gives them.
     """
     import yaml
 
@@ -51,7 +56,22 @@ def sample(
 
                 sidecar = write_sample(s, tmp, tick)
             write_text(out / group / f"{s.name}.truth.json", dump_model(sidecar))
+            if s.perfect_extract:
+                _write_perfect_extract(s.scene(), out / group / f"{s.name}.truth")
             info(f"wrote {target} ({sidecar.frames} frames, {s.fmt})")
+
+
+def _write_perfect_extract(plan: "ScenePlan", folder: Path) -> None:
+    """NAME.truth/: demo.json and state_<k>.nodes.json as a perfect `tsreg extract` writes them."""
+    from tsreg_cli.fileio import save_model
+    from tsreg_cli.sample.catalog import perfect_extraction
+
+    demo, states = perfect_extraction(plan)
+    folder.mkdir(parents=True, exist_ok=True)
+    if demo is not None:
+        save_model(folder / "demo.json", demo)
+    for k, state in enumerate(states):
+        save_model(folder / f"state_{k}.nodes.json", state)
 
 
 def register(app: typer.Typer) -> None:

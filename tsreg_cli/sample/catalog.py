@@ -5,8 +5,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from tsreg_cli.models.extract_config import ColourThresholds, Curve, ExtractConfig, Region
-from tsreg_cli.models.nodes import NodeSet
+from tsreg_cli.models.nodes import Demonstration, NodeSet
 from tsreg_cli.models.recording import RecordingTruth
+from tsreg_cli.sample.demonstration import true_demonstration, true_state
+from tsreg_cli.sample.folding import fold
 from tsreg_cli.sample.frames import PERIOD_NS, START_NS, sensor_frames
 from tsreg_cli.sample.messages import ImageOptions
 from tsreg_cli.sample.scenes import KNOT_START, PIN, ScenePlan, knot, straighten, unfold
@@ -21,6 +23,7 @@ class SampleRecording:
     fmt: Format
     images: ImageOptions
     seed: int
+    perfect_extract: bool = False  # also ship NAME.truth/: what a perfect `extract` gives
 
     @property
     def filename(self) -> str:
@@ -49,6 +52,15 @@ SAMPLES: tuple[SampleRecording, ...] = (
                     _16, 303),
     SampleRecording("cloth_unfold", "test_narrow", lambda: unfold("test_narrow"), "ros2-mcap",
                     ImageOptions(depth="32FC1"), 304),
+    # The extractor does not yet follow the folded, two-layer edge (the bottom layer under the
+    # top one): `make fold` reads the training from train.truth/ instead.
+    SampleRecording("cloth_fold", "train", lambda: fold("train"), "ros1", _16, 401, True),
+    SampleRecording("cloth_fold", "test_small", lambda: fold("test_small"), "mcap",
+                    ImageOptions(colour="bgr8"), 402),
+    SampleRecording("cloth_fold", "test_large", lambda: fold("test_large"), "ros2-sqlite3",
+                    _16, 403),
+    SampleRecording("cloth_fold", "test_turned", lambda: fold("test_turned"), "ros2-mcap",
+                    ImageOptions(depth="32FC1"), 404),
 )  # fmt: skip
 
 HEM = ColourThresholds(hue_deg=(295.0, 345.0), saturation_min=0.45, value_min=0.2)
@@ -61,6 +73,12 @@ CONFIGS: dict[str, ExtractConfig] = {
         kind="cloth_edge",
         colour=HEM,
         region=Region(z=(-0.01, 0.10)),
+        curve=Curve(surface_offset_m=0.0, reference_point=(0.75, 0.35)),
+    ),
+    "cloth_fold": ExtractConfig(
+        kind="cloth_edge",
+        colour=HEM,
+        region=Region(z=(-0.01, 0.25)),
         curve=Curve(surface_offset_m=0.0, reference_point=(0.75, 0.35)),
     ),
 }
@@ -89,6 +107,14 @@ def truth(sample: SampleRecording, plan: ScenePlan) -> RecordingTruth:
         length_m=plan.length,
         states=states,
     )
+
+
+def perfect_extraction(plan: ScenePlan) -> tuple[Demonstration | None, list[NodeSet]]:
+    """What a perfect `tsreg extract` gives of a scene: its true demonstration (None when it has
+    no steps) and its true states."""
+    demo = true_demonstration(plan)
+    states = [true_state(plan, k) for k in range(len(plan.states))]
+    return (demo if plan.states[1:] else None), states
 
 
 def write_sample(
