@@ -101,6 +101,7 @@ ViolationKind = Literal[
     "grasp_missing",
     "final_shape",
     "forced",
+    "unmodelled",
 ]
 
 
@@ -167,3 +168,17 @@ class PlaybackReport(TsregModel):
     grasps: list[Grasp]
     violations: list[Violation]
     final: NodeSet = Field(description="the object at the end of the playback")
+    target_layered_length: float = Field(
+        0.0,
+        ge=0,
+        description="metres of the last target lying over another part of itself, as a layer "
+        "(tsreg_cli.tangent.spatial.layered_length; a fold's top layer)",
+    )
+    final_layered_length: float = Field(
+        0.0, ge=0, description="the same of the played-back object at the end, metres"
+    )
+    limitations: list[str] = Field(
+        default_factory=list,
+        description="what the playback's object model cannot show of this case (no obstacles, "
+        "crossings of a flat goal in the plane, a cloth as its edge), one sentence each",
+    )

@@ -112,9 +112,8 @@ def truth(sample: SampleRecording, plan: ScenePlan) -> RecordingTruth:
 def perfect_extraction(plan: ScenePlan) -> tuple[Demonstration | None, list[NodeSet]]:
     """What a perfect `tsreg extract` gives of a scene: its true demonstration (None when it has
     no steps) and its true states."""
-    demo = true_demonstration(plan)
     states = [true_state(plan, k) for k in range(len(plan.states))]
-    return (demo if plan.states[1:] else None), states
+    return (true_demonstration(plan) if len(states) > 1 else None), states
 
 
 def write_sample(

@@ -20,6 +20,7 @@ from tsreg_cli.models.report import Grasp, PlaybackReport, Violation
 from tsreg_cli.polyline import arc_length
 from tsreg_cli.simulate.collision import Collisions, collisions
 from tsreg_cli.simulate.interpreter import ArmTrace, GripEvent, run_programs
+from tsreg_cli.simulate.limits import limitations
 from tsreg_cli.simulate.motion import ArmSamples, sample_arm
 from tsreg_cli.simulate.rope import settle
 from tsreg_cli.simulate.scene import (
@@ -37,7 +38,9 @@ from tsreg_cli.simulate.verdict import (
     grasp_findings,
     judged,
     shape_finding,
+    unmodelled_finding,
 )
+from tsreg_cli.tangent.spatial import layered_length
 
 FRAME_EVERY = 0.1
 """Seconds between the frames kept for the plot."""
@@ -236,6 +239,9 @@ def _report(
         grasps=walked.grasps,
         violations=[],
         final=start.model_copy(update={"nodes": [tuple(map(float, p)) for p in final]}),
+        target_layered_length=layered_length(target),
+        final_layered_length=layered_length(final),
+        limitations=limitations(start.kind, np.array(start.nodes), target, model.params),
     )
 
 
@@ -279,5 +285,6 @@ def play_back(
         *grasp_findings(goal, walked.grasps, traces, model),
         *beyond,
         *shape_finding(report, cell, goal, traces),
+        *unmodelled_finding(goal, model, traces),
     ]
     return Playback(judged(report, violations), walked.frames, motions.samples)

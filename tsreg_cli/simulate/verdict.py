@@ -15,6 +15,7 @@ from tsreg_cli.models.cell import Arm, Cell
 from tsreg_cli.models.nodes import NodeSet
 from tsreg_cli.models.report import Grasp, PlaybackReport, Violation, ViolationKind
 from tsreg_cli.simulate.interpreter import ArmTrace
+from tsreg_cli.simulate.limits import unsupported
 from tsreg_cli.simulate.motion import ArmSamples
 from tsreg_cli.simulate.scene import ObjectModel, Scene, Worst
 
@@ -145,6 +146,24 @@ def shape_finding(
         f"the last warp target, tolerance {tolerance * 1000:.0f} mm"
     )
     return [_arm_violation(trace, "final_shape", message)]
+
+
+def unmodelled_finding(
+    goal: Goal, model: ObjectModel, traces: dict[Arm, ArmTrace]
+) -> list[Violation]:
+    """The last target resting on something the playback does not model (an obstacle): no
+    playback of it can pass (:func:`~tsreg_cli.simulate.limits.unsupported`)."""
+    target = np.array(goal.targets[-1].nodes, dtype=float)
+    lifted = unsupported(target, model.params)
+    if not lifted.size or not traces:
+        return []
+    trace = next(iter(traces.values()))
+    message = (
+        f"the last target rests {lifted.size} node(s) on nothing the playback models (an "
+        f"obstacle?), up to {float(np.max(target[lifted, 2])) * 100:.1f} cm above the table: the "
+        "playback cannot show that it is reached"
+    )
+    return [_arm_violation(trace, "unmodelled", message)]
 
 
 def judged(report: PlaybackReport, violations: list[Violation]) -> PlaybackReport:

@@ -115,7 +115,7 @@ def _tangent_shape(
     anchor = choose_anchor(rule, view, grasp, travel)
     if uses_height(params, train_before, train_after, test):
         at = spatial_anchor_position(view, anchor, c, train_before, train_after)
-        target = spatial_target(test, c, train_before, train_after, anchor, at)
+        target = spatial_target(test, c, train_after, anchor, at)
     else:
         at = anchor_position(view, anchor, c, train_before, train_after)
         target = tangent_target(test, c, train_after, anchor, at)

@@ -89,25 +89,22 @@ def anchor_position(
 def spatial_target(
     test_before: FloatArray,
     correspondence: FloatArray,
-    train_before: FloatArray,
     train_after: FloatArray,
     anchor: int,
     anchor_at: FloatArray,
 ) -> FloatArray:
-    """Target nodes (N, 3), metres, in 3-D tangent space: each test node's yaw and pitch turned
-    by C @ the turn of the training nodes in the step (after - before), integrated from
-    ``anchor`` (placed at ``anchor_at`` (3,)) with the test state's 3-D segment lengths.
+    """Target nodes (N, 3), metres, in 3-D tangent space: yaws and pitches C @ those of the
+    training after-state, integrated from ``anchor`` (placed at ``anchor_at`` (3,)) with the test
+    state's 3-D segment lengths.
 
-    The target is exactly as long as the test object and takes the training's change of height
-    profile (a layer laid on another, a lifted end). Turns, not the after-state's own angles as
-    in the planar space: a test object lying turned keeps its turn where the demonstration did
-    not move it (the bottom layer of a fold stays where it lies); the turns are unwrapped along
-    the object so that C mixes a fold's half turn with its neighbours', not with its opposite.
+    The target is exactly as long as the test object and takes the training's height profile (a
+    layer laid on another, a lifted end, a rope over a box). As in the planar space the angles
+    are the after-state's own, not its change: a test object lying turned against the training
+    is brought to the training's heading (turn the demonstration onto it first, ``prealign``,
+    where its own heading is to be kept).
     """
-    before, after, test = to_spatial(train_before), to_spatial(train_after), to_spatial(test_before)
-    turn = np.unwrap(after.yaw - before.yaw)
-    yaw = test.yaw + correspondence @ turn
-    pitch = test.pitch + correspondence @ (after.pitch - before.pitch)
+    after, test = to_spatial(train_after), to_spatial(test_before)
+    yaw, pitch = correspondence @ after.yaw, correspondence @ after.pitch
     return integrate_spatial(yaw, pitch, test.segment_lengths, anchor, anchor_at)
 
 
