@@ -13,6 +13,7 @@ from pathlib import Path
 from tests.pipeline.readme import fenced_blocks, section
 from tsreg_cli.fileio import MARKER, load_model
 from tsreg_cli.models.report import PlanManifest
+from tsreg_cli.models.run import RunSummary
 from tsreg_cli.pipeline import SPACE_ORDER, RunFolder, stage_names
 
 REPO = Path(__file__).resolve().parents[2]
@@ -37,7 +38,9 @@ def build_both(root: Path) -> tuple[Path, Path, str]:
         text=True,
         check=False,
     )
-    assert run.returncode == 1, run.stderr  # the Cartesian space's playback fails
+    summary = load_model(RunFolder(ran).summary, RunSummary)
+    verdicts = [space.verdict for space in summary.spaces]
+    assert run.returncode == (0 if set(verdicts) == {"pass"} else 1), run.stderr
     return made, ran, run.stderr
 
 

@@ -10,6 +10,7 @@ from tsreg_cli.report.comparisons import (
     prealign_section,
     settings_section,
 )
+from tsreg_cli.report.layers import layered, layers_table, limitations_lines
 from tsreg_cli.report.paper import paper_check
 from tsreg_cli.report.tables import (
     comparison_table,
@@ -80,10 +81,18 @@ def run_section(run: RunData, figure: str | None) -> str:
         "Where the last target (and the played-back object) lies against the test edge:\n",
         geometry_table(rows),
     ]
-    check = paper_check(run, rows)
+    fold = layered(run)
+    if fold:
+        parts.append("Layers (a fold lays part of the edge on the rest of it):\n")
+        parts.append(layers_table(run))
+    check = [] if fold else paper_check(run, rows)
     if check:
         parts.append("### Against the paper (section VI-A, cloth unfolding)\n")
         parts.append("\n\n".join(check) + "\n")
+    limits = limitations_lines(run)
+    if limits:
+        parts.append("What the playback cannot model here:\n")
+        parts.append("\n".join(limits) + "\n")
     violations = _violations(run)
     if violations:
         parts.append("Playback violations:\n")
