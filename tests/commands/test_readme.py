@@ -179,7 +179,7 @@ def test_the_parameters_table_gives_the_option_defaults() -> None:
         documented |= dict(zip(flags, values, strict=True))
     wrong = {f: v for f, v in documented.items() if not _same(params[f].default, v)}
     assert not wrong, f"README defaults that are not the options': {wrong}"
-    assert len(documented) == 13
+    assert len(documented) == 15  # with --tangent and --pitch-scale (the 3-D tangent space)
 
 
 @pytest.mark.parametrize("extra", re.findall(r"pip install '\.\[(\w+)\]'", README))
