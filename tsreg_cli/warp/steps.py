@@ -43,7 +43,6 @@ from tsreg_cli.warp.target import (
     AnchorRule,
     anchor_position,
     choose_anchor,
-    spatial_anchor_position,
     spatial_target,
     tangent_target,
 )
@@ -114,7 +113,7 @@ def _tangent_shape(
     travel = np.linalg.norm(train_after - train_before, axis=1)
     anchor = choose_anchor(rule, view, grasp, travel)
     if uses_height(params, train_before, train_after, test):
-        at = spatial_anchor_position(view, anchor, c, train_before, train_after)
+        at = anchor_position(view, anchor, c, train_before, train_after, dims=3)
         target = spatial_target(test, c, train_after, anchor, at)
     else:
         at = anchor_position(view, anchor, c, train_before, train_after)

@@ -76,13 +76,15 @@ def anchor_position(
     correspondence: FloatArray,
     train_before: FloatArray,
     train_after: FloatArray,
+    dims: int = 2,
 ) -> FloatArray:
-    """(2,) metres: a pinned anchor stays; any other moves as its training node moved."""
-    here = np.asarray(state.nodes[anchor][:2], dtype=np.float64)
+    """(dims,) metres: a pinned anchor stays; any other moves as its training node moved (in
+    the table plane, or with ``dims`` 3 in height too, for the 3-D target)."""
+    here = np.asarray(state.nodes[anchor][:dims], dtype=np.float64)
     if anchor in state.pinned:
         return here
     m = int(np.argmax(correspondence[anchor]))
-    shift: FloatArray = train_after[m, :2] - train_before[m, :2]
+    shift: FloatArray = train_after[m, :dims] - train_before[m, :dims]
     return here + shift
 
 
@@ -106,19 +108,3 @@ def spatial_target(
     after, test = to_spatial(train_after), to_spatial(test_before)
     yaw, pitch = correspondence @ after.yaw, correspondence @ after.pitch
     return integrate_spatial(yaw, pitch, test.segment_lengths, anchor, anchor_at)
-
-
-def spatial_anchor_position(
-    state: NodeSet,
-    anchor: int,
-    correspondence: FloatArray,
-    train_before: FloatArray,
-    train_after: FloatArray,
-) -> FloatArray:
-    """(3,) metres: a pinned anchor stays; any other moves (height too) as its training node."""
-    here = np.asarray(state.nodes[anchor], dtype=np.float64)
-    if anchor in state.pinned:
-        return here
-    m = int(np.argmax(correspondence[anchor]))
-    shift: FloatArray = train_after[m] - train_before[m]
-    return here + shift
