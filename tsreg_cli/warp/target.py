@@ -2,7 +2,8 @@
 
 The target's angles are ``C @ train_after_angles``, integrated from an anchor node of the test
 state with the test state's own segment lengths and heights, so the target is exactly as long as
-the test object.
+the test object. Where the states need height (3-D tangent space, ``spatial_target``) the
+yaws and pitches are integrated with the test's 3-D segment lengths instead.
 """
 
 from typing import Literal
@@ -13,6 +14,7 @@ from tsreg_cli.arrays import FloatArray
 from tsreg_cli.errors import WarpError
 from tsreg_cli.models.nodes import Arm, NodeSet
 from tsreg_cli.tangent.curve import integrate, to_tangent
+from tsreg_cli.tangent.spatial import integrate_spatial, to_spatial
 
 AnchorRule = Literal["auto", "pinned", "far-end", "least-travel"] | int
 """Integration anchor: ``pinned`` = the first pinned node (an error when none is); ``far-end`` =
@@ -74,11 +76,35 @@ def anchor_position(
     correspondence: FloatArray,
     train_before: FloatArray,
     train_after: FloatArray,
+    dims: int = 2,
 ) -> FloatArray:
-    """(2,) metres: a pinned anchor stays; any other moves as its training node moved."""
-    here = np.asarray(state.nodes[anchor][:2], dtype=np.float64)
+    """(dims,) metres: a pinned anchor stays; any other moves as its training node moved (in
+    the table plane, or with ``dims`` 3 in height too, for the 3-D target)."""
+    here = np.asarray(state.nodes[anchor][:dims], dtype=np.float64)
     if anchor in state.pinned:
         return here
     m = int(np.argmax(correspondence[anchor]))
-    shift: FloatArray = train_after[m, :2] - train_before[m, :2]
+    shift: FloatArray = train_after[m, :dims] - train_before[m, :dims]
     return here + shift
+
+
+def spatial_target(
+    test_before: FloatArray,
+    correspondence: FloatArray,
+    train_after: FloatArray,
+    anchor: int,
+    anchor_at: FloatArray,
+) -> FloatArray:
+    """Target nodes (N, 3), metres, in 3-D tangent space: yaws and pitches C @ those of the
+    training after-state, integrated from ``anchor`` (placed at ``anchor_at`` (3,)) with the test
+    state's 3-D segment lengths.
+
+    The target is exactly as long as the test object and takes the training's height profile (a
+    layer laid on another, a lifted end, a rope over a box). As in the planar space the angles
+    are the after-state's own, not its change: a test object lying turned against the training
+    is brought to the training's heading (turn the demonstration onto it first, ``prealign``,
+    where its own heading is to be kept).
+    """
+    after, test = to_spatial(train_after), to_spatial(test_before)
+    yaw, pitch = correspondence @ after.yaw, correspondence @ after.pitch
+    return integrate_spatial(yaw, pitch, test.segment_lengths, anchor, anchor_at)
