@@ -91,6 +91,36 @@ def folder_of_mine(w: Path) -> str:
     return str(w / "plan")
 
 
+def planned(w: Path) -> str:
+    """A plan folder `tsreg plan` wrote from the workspace's tangent warp."""
+    argv = ["plan", str(w / "tangent.warp.json"), "--out", str(w / "plan")]
+    assert CliRunner().invoke(app, argv).exit_code == 0
+    return str(w / "plan")
+
+
+def simulate(out: Callable[[Path], str], *, plot: bool = False) -> Argv:
+    def argv(w: Path) -> list[str]:
+        plan, test = planned(w), str(w / "test.nodes.json")
+        if plot:
+            return ["simulate", plan, "--test", test, "--out", str(w / "s.json"), "--plot", out(w)]
+        return ["simulate", plan, "--test", test, "--out", out(w)]
+
+    return argv
+
+
+def program_as(name: str, content: Callable[[Path], None]) -> Argv:
+    """simulate on a plan whose program ``name`` was replaced by ``content``."""
+
+    def argv(w: Path) -> list[str]:
+        plan = Path(planned(w))
+        (plan / name).unlink()
+        content(plan / name)
+        return ["simulate", str(plan), "--test", str(w / "test.nodes.json"), "--out",
+                str(w / "s.json")]  # fmt: skip
+
+    return argv
+
+
 def truncated_mcap(w: Path) -> str:
     data = (REPO / "sample_data" / "rope_straighten" / "test_2.mcap").read_bytes()
     return str(write(w, "cut.mcap", data[: len(data) // 3]))
@@ -208,6 +238,15 @@ BAD_OUTPUTS = [
     Case("plan --out a folder tsreg did not write",
          lambda w: ["plan", str(w / "tangent.warp.json"), "--out", folder_of_mine(w)],
          1, r"plan: exists and was not written by tsreg \(it has no \.tsreg-output\)"),
+    Case("simulate --out one of the plan's programs",
+         simulate(lambda w: str(w / "plan" / "TSREG_L.LS")), 2,
+         r"plan/TSREG_L\.LS: is the input .*plan/TSREG_L\.LS; tsreg never overwrites"),
+    Case("simulate --plot a program, named through ..",
+         simulate(lambda w: str(w / "plan" / ".." / "plan" / "TSREG_R.LS"), plot=True), 2,
+         r"TSREG_R\.LS: is the input .*plan/TSREG_R\.LS"),
+    Case("simulate: a program that is a link to /dev/zero",
+         program_as("TSREG_L.LS", lambda p: p.symlink_to("/dev/zero")), 2,
+         r"TSREG_L\.LS: is a character device, expected a \.LS file"),
     Case("plan --out an existing file", lambda w: ["plan", str(w / "tangent.warp.json"), "--out",
          str(w / "demo.json")], 1, r"demo\.json: cannot write: is a file, expected a folder"),
 ]  # fmt: skip

@@ -28,7 +28,7 @@ def simulate(
     ] = None,
 ) -> None:
     """Parse the programs named in PLAN_DIR/manifest.json and play them back; exit 1 on fail."""
-    from tsreg_cli.fileio import load_model, save_model
+    from tsreg_cli.fileio import check_writable, load_model, save_model
     from tsreg_cli.models import Cell, NodeSet
     from tsreg_cli.plan.folder import MANIFEST, check_cell, plan_goal, read_plan
     from tsreg_cli.plan.gate import describe
@@ -42,6 +42,8 @@ def simulate(
     with progress_bar("playing back", 1) as progress:
         playback = play_back(programs, cell_model, start, goal, progress=progress)
     report = playback.report
+    if plot is not None:
+        check_writable(plot)  # it may name a program read above: refused before --out is written
     save_model(out, report)
     if plot is not None:
         from tsreg_cli.fileio import write_bytes

@@ -1,5 +1,7 @@
 """A plan folder as `tsreg plan` writes it: ``manifest.json`` and the .LS programs it names."""
 
+import os
+import stat
 from pathlib import Path
 from typing import NamedTuple
 
@@ -8,11 +10,16 @@ from tsreg_cli.fanuc.frames import user_frame_values
 from tsreg_cli.fanuc.parser import LsSyntaxError, parse_ls
 from tsreg_cli.fanuc.program import Program
 from tsreg_cli.fileio import load_model
+from tsreg_cli.files.guard import protect
+from tsreg_cli.files.reading import MAX_INPUT_BYTES, file_kind
 from tsreg_cli.models.cell import Arm, Cell
 from tsreg_cli.models.report import PlanManifest
 from tsreg_cli.simulate.verdict import Goal
 
 MANIFEST = "manifest.json"
+
+MAX_PROGRAM_BYTES = MAX_INPUT_BYTES
+"""The largest .LS file read (a plan's program is a few kB)."""
 
 
 class PlanFolder(NamedTuple):
@@ -23,11 +30,25 @@ class PlanFolder(NamedTuple):
 
 
 def read_program(path: Path) -> Program:
-    """Parse the .LS file ``path``; an :class:`InputFileError` names the file and the line."""
+    """Parse the .LS file ``path``; an :class:`InputFileError` names the file and the line.
+
+    The file becomes an input of the running command: no output may overwrite it."""
+    protect(path)
     try:
-        data = path.read_bytes()
+        mode = os.stat(path).st_mode
+        if not stat.S_ISREG(mode):
+            raise InputFileError(f"{path}: is {file_kind(mode)}, expected a .LS file")
+        with open(path, "rb") as fh:
+            data = fh.read(MAX_PROGRAM_BYTES + 1)
+    except FileNotFoundError:
+        raise InputFileError(f"{path}: no such file") from None
     except OSError as exc:
-        raise InputFileError(f"{path}: cannot read: {exc.strerror}") from None
+        raise InputFileError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    if len(data) > MAX_PROGRAM_BYTES:
+        raise InputFileError(
+            f"{path}: larger than {MAX_PROGRAM_BYTES // 2**20} MiB, the most tsreg reads of a "
+            ".LS program"
+        )
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
