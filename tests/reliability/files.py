@@ -12,7 +12,13 @@ from typing import Any
 
 REPO = Path(__file__).resolve().parents[2]
 RECORDING = REPO / "sample_data" / "rope_straighten" / "test_1"  # a ROS 2 bag folder
-DEMO_FILES = ("demo.json", "train.nodes.json", "test.nodes.json", "tangent.warp.json")
+DEMO_FILES = (
+    "demo.json",
+    "train.nodes.json",
+    "test.nodes.json",
+    "tangent.warp.json",
+    "tangent.registration.json",
+)
 
 
 def populate(root: Path, demo: Path) -> None:

@@ -47,6 +47,17 @@ def warp_variant(path: tuple[Any, ...], value: Any) -> Callable[[Path], str]:
     return lambda w: str(variant(w, "tangent.warp.json", "bad.warp.json", _set(path, value)))
 
 
+def registration_variant(path: tuple[Any, ...], value: Any) -> Argv:
+    """warp --registration: the demo's own tangent registration, one field edited."""
+
+    def argv(w: Path) -> list[str]:
+        edited = variant(w, "tangent.registration.json", "bad.reg.json", _set(path, value))
+        return ["warp", str(w / "demo.json"), str(w / "test.nodes.json"), "--registration",
+                str(edited), "--out", str(w / "w.json")]  # fmt: skip
+
+    return argv
+
+
 def text_file(name: str, content: str | bytes) -> Callable[[Path], str]:
     return lambda w: str(write(w, name, content))
 
@@ -172,6 +183,15 @@ MALFORMED = [
     Case("warp: a target of another node count",
          plan_of(warp_variant(("steps", 0, "target", "nodes"), [[0, 0, 0]] * 7)), 2,
          r"steps\[0\]: Value error, the target has 7 nodes and the state it starts from 50"),
+    Case("registration: a tangent one relabelled cartesian",
+         registration_variant(("space",), "cartesian"), 2,
+         r"bad\.reg\.json: moving: training point \d+ is .* from where a cartesian-space "
+         r"registration with its params puts it"),
+    Case("registration: params.scaling.index_scale edited",
+         registration_variant(("params", "scaling", "index_scale"), 20.0), 2,
+         r"bad\.reg\.json: moving: .*space, params and moving do not belong together"),
+    Case("registration: params.prealign switched on",
+         registration_variant(("params", "prealign"), True), 2, r"bad\.reg\.json: moving: "),
     Case("demonstration: W/P/R of 1e300 degrees",
          lambda w: ["warp", str(variant(w, "demo.json", "bad.json", _set(
              ("steps", 0, "keyframes", 0, "wpr_deg"), [1e300, 0, 0]))),

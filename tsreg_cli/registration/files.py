@@ -20,7 +20,14 @@ from tsreg_cli.models.registration import (
     SparseCorrespondence,
     StateDigests,
 )
-from tsreg_cli.registration.register import NodeDigests, RegistrationOutcome, state_digests
+from tsreg_cli.registration.prealign import planar_alignment
+from tsreg_cli.registration.register import (
+    NodeDigests,
+    RegistrationOutcome,
+    cartesian_points,
+    state_digests,
+    tangent_pair,
+)
 
 FIELD_TOLERANCE = 1e-6
 """How far (relative to the training points' extent, at least 1 unit) the field may move a
@@ -118,10 +125,47 @@ def _check_field(
         )
 
 
+def registered_training(
+    model: Registration, train_nodes: FloatArray, test_nodes: FloatArray
+) -> FloatArray:
+    """The (M, D) training points a registration of these states moves, in its space's units:
+    what its ``moving`` must be (pre-aligned when its params say so)."""
+    params = model.params
+    train = train_nodes
+    if params.prealign:
+        train = planar_alignment(train_nodes, test_nodes).apply(train_nodes)
+    if model.space == "tangent" and params.correspondence != "tsm-rpm":
+        return tangent_pair(train, test_nodes, params.scaling)[0]
+    return cartesian_points(train, params)
+
+
+def _check_moving(
+    source: str, model: Registration, train_nodes: FloatArray, test_nodes: FloatArray
+) -> None:
+    expected = registered_training(model, train_nodes, test_nodes)
+    moving = np.asarray(model.moving, dtype=np.float64)
+    if moving.shape != expected.shape:
+        raise InputFileError(
+            f"{source}: moving: it holds {moving.shape[0]} x {moving.shape[1]} values, a "
+            f"{model.space}-space registration of these states moves "
+            f"{expected.shape[0]} x {expected.shape[1]}"
+        )
+    extent = max(1.0, float(np.ptp(expected, axis=0).max()))
+    miss = np.linalg.norm(moving - expected, axis=1)
+    worst = int(np.argmax(miss))
+    if miss[worst] > FIELD_TOLERANCE * extent:
+        raise InputFileError(
+            f"{source}: moving: training point {worst} is {miss[worst]:.4g} units from where a "
+            f"{model.space}-space registration with its params puts it (tolerance "
+            f"{FIELD_TOLERANCE * extent:.2g}): space, params and moving do not belong together"
+        )
+
+
 def check_states(
     source: str, model: Registration, train_nodes: FloatArray, test_nodes: FloatArray
 ) -> None:
-    """InputFileError unless the registration was fitted to these states (when it records them).
+    """InputFileError unless the registration was fitted to these states (when it records them)
+    and its ``moving`` is these training nodes as its space and params register them.
 
     train_nodes : (M, 3) and test_nodes : (N, 3), metres.
     """
@@ -131,6 +175,7 @@ def check_states(
             f"{source}: correspondence: it is {n} x {m} (test x training nodes), the states "
             f"have {len(test_nodes)} test and {len(train_nodes)} training nodes"
         )
+    _check_moving(source, model, train_nodes, test_nodes)
     if model.states is None:
         return
     given = state_digests(train_nodes, test_nodes)
