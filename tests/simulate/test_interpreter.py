@@ -22,6 +22,7 @@ from tsreg_cli.kinematics.config import Config
 from tsreg_cli.kinematics.lrmate import MAX_SPEED_DEG_S, from_fanuc
 from tsreg_cli.models.cell import Arm, Cell
 from tsreg_cli.simulate.interpreter import (
+    MAX_MOTIONS,
     PROFILE_PEAK,
     ArmContext,
     ArmState,
@@ -168,6 +169,19 @@ def test_endless_loop_is_stopped_and_reported() -> None:
         next(process)
     trace = stop.value.value
     assert [(v.kind, v.message) for v in trace.violations] == [("io", "endless loop")]
+
+
+def test_a_loop_of_motions_is_stopped_after_max_motions() -> None:
+    """A JMP back over motions (a hand edit) ends as an endless loop at the jump after
+    MAX_MOTIONS motions; before, it solved and sampled 25,000 motions per arm (hours)."""
+    away = JointPos(2, 1, 1, (10.0, *CELL.right.home_deg[1:]), "away")
+    loop = (Label(1), Motion("J", 2, 100, "FINE"), Motion("J", 1, 100, "FINE"), Jump(1))
+    program = Program("LOOP", "", loop, (HOME, away))
+    with pytest.raises(StopIteration) as stop:
+        next(arm_process(program, "right", CELL.right, CELL))
+    trace = stop.value.value
+    assert len(trace.segments) == MAX_MOTIONS
+    assert [(v.kind, v.line, v.message) for v in trace.violations] == [("io", 4, "endless loop")]
 
 
 def test_next_answer_prefers_a_partner_that_reached_the_level() -> None:

@@ -48,6 +48,11 @@ ROTATION_DEG_S = 180.0
 MAX_INSTRUCTIONS = 100_000
 """Instructions one program may execute before it is stopped as an endless loop."""
 
+MAX_MOTIONS = 1_000
+"""Motions one program may execute before it is stopped as an endless loop (a plan's program
+makes about eight per step; each motion is solved and sampled, so a loop of motions would
+run for hours before MAX_INSTRUCTIONS stopped it)."""
+
 FOREVER = 1e9
 """The bound, seconds, of a WAIT without TIMEOUT."""
 
@@ -413,7 +418,7 @@ def arm_process(
     grips: list[GripEvent] = []
     violations: list[Violation] = []
     for _ in range(MAX_INSTRUCTIONS):
-        if not running(ctx, state):
+        if not running(ctx, state) or len(segments) >= MAX_MOTIONS:
             break
         step = execute(ctx, state)
         if isinstance(step.request, WaitSync):
@@ -426,9 +431,8 @@ def arm_process(
         if step.grip is not None:
             grips.append(step.grip)
         violations += step.violations
-    else:
-        if running(ctx, state):
-            violations.append(_violation(ctx, state.pc + 1, state.clock, "io", "endless loop"))
+    if running(ctx, state):
+        violations.append(_violation(ctx, state.pc + 1, state.clock, "io", "endless loop"))
     return ArmTrace(arm, program.name, ctx.home, segments, grips, violations, state.clock)
 
 
