@@ -145,6 +145,30 @@ def test_cnt_before_a_vertical_descent_is_refused() -> None:
     assert blend.message.startswith("CNT corner before a 80 mm vertical descent")
 
 
+@pytest.mark.parametrize(
+    ("move", "action"), [("L P[3:grasp]", "close"), ("L P[6:release]", "open")]
+)
+def test_cnt_on_the_move_before_a_gripper_output_is_refused_at_the_output(
+    move: str, action: str
+) -> None:
+    """The controller sets an output that follows a CNT move as the arm starts rounding that
+    point: the jaws would close (or open) before the arm arrives, not where the playback puts
+    them."""
+    warp = rope_drag_warp(0.64)
+    texts = planned(warp)
+    line = mn(texts["right"], move)
+    edited = re.sub(
+        rf"(?m)^(\s*{line}:  {re.escape(move)} [^ ]+) FINE ;$", r"\g<1> CNT100 ;", texts["right"]
+    )
+    assert edited != texts["right"]
+    report = played(warp, {**texts, "right": edited}).report
+    assert report.verdict == "fail"
+    blend = next(v for v in report.violations if v.kind == "blend")
+    assert blend.line > line
+    assert blend.message.startswith(f"the gripper is told to {action} right after the CNT move")
+    assert f"of line {line}:" in blend.message
+
+
 def _home_yaw(arm: str) -> float:
     home = from_fanuc(np.array(CELL.arm(arm).home_deg))  # type: ignore[arg-type]
     pose = base_to_world(CELL.arm(arm), forward(home[None], tool_matrix(CELL))[0])  # type: ignore[arg-type]

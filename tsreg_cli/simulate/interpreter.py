@@ -408,6 +408,20 @@ def handshake_answered(ctx: ArmContext, state: ArmState, met: float | None) -> S
     return waited(ctx, state, ins, line, met=met, kind="handshake_timeout")
 
 
+def _early_grip(ctx: ArmContext, segments: list[Segment], grip: GripEvent) -> list[Violation]:
+    """A gripper output straight after a CNT motion: the controller sets it as the arm starts
+    rounding that point, before the arm arrives, so the jaws do not act where modelled."""
+    if not segments or not segments[-1].blended:
+        return []
+    seg = segments[-1]
+    action = "close" if grip.closed else "open"
+    message = (
+        f"the gripper is told to {action} right after the CNT move of line {seg.line}: the "
+        f"controller sets the output before the arm arrives there; end that move FINE"
+    )
+    return [_violation(ctx, grip.line, seg.t1, "blend", message)]
+
+
 def arm_process(
     program: Program, arm: Arm, arm_cell: ArmCell, cell: Cell
 ) -> Generator[SyncRequest, float | None, ArmTrace]:
@@ -430,6 +444,7 @@ def arm_process(
             segments.append(step.segment)
         if step.grip is not None:
             grips.append(step.grip)
+            violations += _early_grip(ctx, segments, step.grip)
         violations += step.violations
     if running(ctx, state):
         violations.append(_violation(ctx, state.pc + 1, state.clock, "io", "endless loop"))
