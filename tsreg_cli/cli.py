@@ -6,8 +6,12 @@ imports the numerical core it needs when it runs.
 
 import importlib
 import os
+import sys
+from collections.abc import Sequence
+from typing import Any
 
 import typer
+from typer.core import TyperGroup
 
 # tsreg's matrices are small to mid-sized: one BLAS thread per process is faster than two that
 # contend (measured: a 300 x 300 Cholesky solve 0.45 ms vs 265 ms on a loaded 2-core machine).
@@ -27,8 +31,50 @@ COMMAND_PANELS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("Tools", ("demo", "bend_study", "sample", "schema")),
 )
 
+
+class OneLineUsageErrors(TyperGroup):
+    """The `tsreg` group, whose usage errors (an unknown option, a value that does not parse, a
+    missing argument) are one line, ``tsreg COMMAND: error: ...``, exit 2, like every other
+    problem (Click prints a usage block and a framed message)."""
+
+    def main(
+        self,
+        args: Sequence[str] | None = None,
+        prog_name: str | None = None,
+        complete_var: str | None = None,
+        standalone_mode: bool = True,
+        windows_expand_args: bool = True,
+        **extra: Any,
+    ) -> Any:
+        run = (args, prog_name, complete_var, False, windows_expand_args)
+        if not standalone_mode:
+            return super().main(*run, **extra)
+        try:
+            code = super().main(*run, **extra)
+        except typer.TyperException as exc:  # Click's usage errors
+            if exc.format_message():
+                typer.echo(usage_line(exc), err=True)
+            else:  # `tsreg` alone: the help, as Click shows it
+                exc.show()  # type: ignore[attr-defined]
+            sys.exit(exc.exit_code)
+        except typer.Abort:
+            typer.echo("tsreg: error: aborted", err=True)
+            sys.exit(1)
+        sys.exit(code if isinstance(code, int) else 0)
+
+
+def usage_line(exc: typer.TyperException) -> str:
+    """``tsreg COMMAND: error: MESSAGE (tsreg COMMAND -h lists ...)`` for a usage error."""
+    ctx = getattr(exc, "ctx", None)
+    command = f"tsreg {ctx.info_name}" if ctx is not None and ctx.parent is not None else "tsreg"
+    message = " ".join(exc.format_message().split())
+    hint = "its options" if command != "tsreg" else "the commands"
+    return f"{command}: error: {message} (`{command} -h` lists {hint})"
+
+
 app = typer.Typer(
     name="tsreg",
+    cls=OneLineUsageErrors,
     help=(
         "Teach a dual-arm robot rope and cloth manipulation from one demonstration, by "
         "tangent-space point set registration."

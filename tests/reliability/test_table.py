@@ -271,7 +271,20 @@ BAD_OUTPUTS = [
          str(w / "demo.json")], 1, r"demo\.json: cannot write: is a file, expected a folder"),
 ]  # fmt: skip
 
-CASES = MALFORMED + EXTREME_OPTIONS + BAD_OUTPUTS
+USAGE = [
+    Case("an option value that is not a number", register("--beta", "abc"), 2,
+         r"Invalid value for '--beta': .*a number \(`tsreg register -h` lists its options\)"),
+    Case("an unknown option", register("--bogus"), 2, r"No such option: --bogus"),
+    Case("a missing required option",
+         lambda w: ["simulate", planned(w), "--out", str(w / "s.json")], 2,
+         r"^tsreg simulate: error: Missing option '--test'"),
+    Case("a missing argument", lambda w: ["register", str(w / "train.nodes.json")], 2,
+         r"Missing argument 'test'"),
+    Case("a choice not offered", register("--space", "polar"), 2,
+         r"Invalid value for '--space': .*'polar' is not one of 'tangent', 'cartesian'"),
+]  # fmt: skip
+
+CASES = MALFORMED + EXTREME_OPTIONS + BAD_OUTPUTS + USAGE
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])
