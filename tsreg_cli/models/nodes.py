@@ -1,5 +1,6 @@
 """Object states, key frames and demonstrations: what `extract` writes and `warp` reads."""
 
+import math
 from typing import Literal
 
 from pydantic import Field, field_validator, model_validator
@@ -9,6 +10,10 @@ from tsreg_cli.models.base import MAX_STAMP_NS, AnglesDeg, TsregModel, Vec3
 ObjectKind = Literal["rope", "cloth_edge"]
 Arm = Literal["left", "right"]
 GripperState = Literal["open", "closed"]
+
+MIN_TABLE_EXTENT_M = 1e-9
+"""Nodes closer than this to each other in (x, y) are one table-plane position (as for the
+tangent angles: a shorter horizontal segment has no direction)."""
 
 
 class NodeSet(TsregModel):
@@ -23,6 +28,18 @@ class NodeSet(TsregModel):
     pinned: list[int] = Field(
         default_factory=list, description="indices of nodes held fixed in the scene"
     )
+
+    @field_validator("nodes")
+    @classmethod
+    def _spread_on_the_table(cls, nodes: list[Vec3]) -> list[Vec3]:
+        x0, y0 = nodes[0][0], nodes[0][1]
+        if not any(math.hypot(x - x0, y - y0) >= MIN_TABLE_EXTENT_M for x, y, _ in nodes):
+            raise ValueError(
+                f"all {len(nodes)} nodes lie at one table-plane position ({x0:.4g}, {y0:.4g}) m: "
+                "an object state needs nodes along its length (they coincide, or stand in one "
+                "vertical line, where no direction on the table is defined)"
+            )
+        return nodes
 
     @model_validator(mode="after")
     def _pinned_in_range(self) -> "NodeSet":
