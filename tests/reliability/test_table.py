@@ -58,6 +58,18 @@ def registration_variant(path: tuple[Any, ...], value: Any) -> Argv:
     return argv
 
 
+def cell_variant(path: tuple[Any, ...], value: Any) -> Callable[[Path], str]:
+    """The built-in cell as a file, one field edited."""
+    from tsreg_cli.models import Cell
+
+    def make(w: Path) -> str:
+        data = Cell().model_dump(mode="json")
+        _set(path, value)(data)
+        return str(write(w, "cell.json", json.dumps(data)))
+
+    return make
+
+
 def text_file(name: str, content: str | bytes) -> Callable[[Path], str]:
     return lambda w: str(write(w, name, content))
 
@@ -144,6 +156,7 @@ def alias_bomb() -> str:
 
 
 NODES = ("nodes", 3, 0)
+SEVEN = range(7)
 TOO_LONG = "x" * 300
 
 MALFORMED = [
@@ -152,6 +165,12 @@ MALFORMED = [
     Case("nodes: strings and booleans as coordinates",
          tangent_of(nodes_variant(("nodes", 3), ["0.1", True, 0.0])), 2,
          r"bad\.nodes\.json: nodes\[3\]\[[01]\]: Input should be a valid number", lines=2),
+    Case("nodes: all at one point", tangent_of(nodes_variant(("nodes",), [[0.4, 0.1, 0.0]] * 5)),
+         2, r"bad\.nodes\.json: nodes: Value error, all 5 nodes lie at one table-plane position"),
+    Case("nodes: one vertical line (a hanging rope, nothing on the table)",
+         lambda w: ["register", str(w / "train.nodes.json"), nodes_variant(("nodes",), [
+             [0.4, 0.1, 0.01 * k] for k in range(8)])(w), "--out", str(w / "r.json")], 2,
+         r"bad\.nodes\.json: nodes: .*all 8 nodes lie at one table-plane position \(0\.4, 0\.1\)"),
     Case("json: a key given twice",
          tangent_of(text_file("dup.json", '{"nodes": [[0,0,0],[1,0,0],[2,0,0]], "nodes": []}')),
          2, r"dup\.json: not valid JSON: duplicate key 'nodes'"),
@@ -171,6 +190,10 @@ MALFORMED = [
          lambda w: ["plan", str(w / "tangent.warp.json"), "--out", str(w / "plan"), "--cell",
                     str(write(w, "cell.yaml", "speeds: {}\nspeeds: {}\n"))], 2,
          r"cell\.yaml: not valid YAML: duplicate key 'speeds' at line 2 column 1"),
+    Case("cell: the hand-shake input is the gripper's closed sensor",
+         lambda w: ["plan", str(w / "tangent.warp.json"), "--out", str(w / "plan"), "--cell",
+                    cell_variant(("left", "handshake", "in_di"), 101)(w)], 2,
+         r"cell\.json: left: Value error, handshake\.in_di DI\[101\] is also gripper\.closed_di"),
     Case("yaml: aliases expanding to 10^8 values",
          lambda w: ["plan", str(w / "tangent.warp.json"), "--out", str(w / "plan"), "--cell",
                     str(write(w, "bomb.yaml", alias_bomb()))], 2,
@@ -181,7 +204,8 @@ MALFORMED = [
          plan_of(warp_variant(("steps", 0, "target", "stamp_ns"), 2**63)), 2,
          r"target\.stamp_ns: Input should be less than or equal to 9223372036854775807"),
     Case("warp: a target of another node count",
-         plan_of(warp_variant(("steps", 0, "target", "nodes"), [[0, 0, 0]] * 7)), 2,
+         plan_of(warp_variant(("steps", 0, "target", "nodes"), [[0.01 * k, 0, 0] for k in SEVEN])),
+         2,
          r"steps\[0\]: Value error, the target has 7 nodes and the state it starts from 50"),
     Case("registration: a tangent one relabelled cartesian",
          registration_variant(("space",), "cartesian"), 2,

@@ -119,6 +119,17 @@ class ArmCell(TsregModel):
         return self.home_deg if self.park_deg is None else self.park_deg
 
     @model_validator(mode="after")
+    def _one_meaning_per_input(self) -> "ArmCell":
+        sensors = {self.gripper.closed_di: "closed_di", self.gripper.opened_di: "opened_di"}
+        shared = sensors.get(self.handshake.in_di)
+        if shared is not None:
+            raise ValueError(
+                f"handshake.in_di DI[{self.handshake.in_di}] is also gripper.{shared}: the "
+                "gripper's own sensor would answer the partner's hand-shake; wire them apart"
+            )
+        return self
+
+    @model_validator(mode="after")
     def _joints_in_limits(self) -> "ArmCell":
         _check_joints("home_deg", self.home_deg)
         if self.park_deg is not None:
