@@ -49,6 +49,20 @@ def test_a_file_of_another_kind_is_named(tmp_path: Path) -> None:
         load_model(path, Warp)
 
 
+def test_an_empty_object_is_not_called_a_file_of_another_kind(tmp_path: Path) -> None:
+    """`{}` validates as a Cell (every field has a default); a report that is `{}` is not a
+    Cell file, only a PlaybackReport missing its fields."""
+    from tsreg_cli.models import PlaybackReport
+
+    path = tmp_path / "report.json"
+    path.write_text("{}")
+    with pytest.raises(InputFileError) as raised:
+        load_model(path, PlaybackReport)
+    lines = str(raised.value).splitlines()
+    assert lines[0] == f"{path}: verdict: Field required"
+    assert not [line for line in lines if "this is a" in line]
+
+
 def test_writing_onto_a_directory_names_it(tmp_path: Path) -> None:
     from tsreg_cli.errors import OutputFileError
 

@@ -98,8 +98,14 @@ def load_model(path: Path, model: type[M]) -> M:
 
 
 def _recognised_as(text: str, expected: type[BaseModel]) -> str:
-    """The name of another tsreg file model ``text`` validates as, or ''."""
+    """The name of another tsreg file model ``text`` validates as, or ''.
+
+    An empty object names no model: it validates as any whose fields all have defaults (a
+    Cell), which says nothing about what the file was meant to be."""
     from tsreg_cli.models import FILE_MODELS
+
+    if json.loads(text) in ({}, None):
+        return ""
 
     for name, candidate in FILE_MODELS.items():
         if candidate is expected:
