@@ -249,6 +249,32 @@ def test_every_alarm_branch_resets_the_hand_shake_output_before_its_alarm() -> N
         assert instructions[k - 1] == SetOutput("DO", CELL.left.handshake.out_do, False)
 
 
+def test_a_program_without_its_start_check_fails_the_playback_at_its_first_motion() -> None:
+    """Deleting the start's WAIT DI[11]=OFF lets the arm start alone on a stale partner output:
+    the nominal run does not show it, the stale-partner run does."""
+    warp = cloth_edge_warp(0.4594)
+    texts = planned(warp)
+    edited = replace_line(texts["left"], mn(texts["left"], "WAIT DI[11]=OFF"), "!no start check")
+    report = played(warp, {**texts, "left": edited}).report
+    assert report.verdict == "fail"
+    home = mn(texts["left"], "J P[1:HOME]")
+    assert kinds(report, "left") == [("io", home)]
+    assert "left ON by an aborted run, the arm moves here" in report.violations[0].message
+
+
+@pytest.mark.parametrize("branch", [0, 1, 2, 3])
+def test_an_alarm_branch_without_its_reset_fails_the_playback_at_its_abort(branch: int) -> None:
+    warp = cloth_edge_warp(0.4594)
+    texts = planned(warp)
+    label = sorted(mn(texts["left"], f"LBL[9{k}:") for k in range(1, 5))[branch]
+    assert "DO[11]=OFF" in texts["left"].split(f"{label + 1}:  ", 1)[1].split(";", 1)[0]
+    edited = replace_line(texts["left"], label + 1, "!no reset")
+    report = played(warp, {**texts, "left": edited}).report
+    assert report.verdict == "fail"
+    assert kinds(report, "left") == [("io", label + 3)]  # LBL, (reset), UALM, ABORT
+    assert report.violations[0].message.startswith("ABORT without DO[11]=OFF in its branch")
+
+
 def test_an_aborting_partner_does_not_release_the_other_arm() -> None:
     warp = cloth_edge_warp(0.4594)
     texts = planned(warp)

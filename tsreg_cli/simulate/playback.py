@@ -3,7 +3,8 @@
 :func:`play_back` is the one route from programs to a verdict; `tsreg plan`'s gate, `tsreg
 simulate` and `tsreg run` all call it. It runs both programs (:mod:`.interpreter`), samples and
 checks every motion (:mod:`.motion`), then walks the samples in time with the object
-(:mod:`.scene`), handling each gripper event where it happens, and judges what it saw.
+(:mod:`.scene`), handling each gripper event where it happens, and judges what it saw, with
+the hand-shake safeguards the nominal run never exercises (:mod:`.safeguards`).
 """
 
 from collections.abc import Callable
@@ -22,6 +23,7 @@ from tsreg_cli.simulate.collision import Collisions, collisions
 from tsreg_cli.simulate.interpreter import ArmTrace, GripEvent, run_programs
 from tsreg_cli.simulate.motion import ArmSamples, sample_arm
 from tsreg_cli.simulate.rope import settle
+from tsreg_cli.simulate.safeguards import abort_findings, stale_start_findings
 from tsreg_cli.simulate.scene import (
     ObjectModel,
     Scene,
@@ -279,5 +281,7 @@ def play_back(
         *grasp_findings(goal, walked.grasps, traces, model),
         *beyond,
         *shape_finding(report, cell, goal, traces),
+        *stale_start_findings(programs, cell),
+        *abort_findings(programs, cell),
     ]
     return Playback(judged(report, violations), walked.frames, motions.samples)
