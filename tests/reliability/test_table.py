@@ -47,6 +47,29 @@ def warp_variant(path: tuple[Any, ...], value: Any) -> Callable[[Path], str]:
     return lambda w: str(variant(w, "tangent.warp.json", "bad.warp.json", _set(path, value)))
 
 
+def registration_variant(path: tuple[Any, ...], value: Any) -> Argv:
+    """warp --registration: the demo's own tangent registration, one field edited."""
+
+    def argv(w: Path) -> list[str]:
+        edited = variant(w, "tangent.registration.json", "bad.reg.json", _set(path, value))
+        return ["warp", str(w / "demo.json"), str(w / "test.nodes.json"), "--registration",
+                str(edited), "--out", str(w / "w.json")]  # fmt: skip
+
+    return argv
+
+
+def cell_variant(path: tuple[Any, ...], value: Any) -> Callable[[Path], str]:
+    """The built-in cell as a file, one field edited."""
+    from tsreg_cli.models import Cell
+
+    def make(w: Path) -> str:
+        data = Cell().model_dump(mode="json")
+        _set(path, value)(data)
+        return str(write(w, "cell.json", json.dumps(data)))
+
+    return make
+
+
 def text_file(name: str, content: str | bytes) -> Callable[[Path], str]:
     return lambda w: str(write(w, name, content))
 
@@ -91,6 +114,36 @@ def folder_of_mine(w: Path) -> str:
     return str(w / "plan")
 
 
+def planned(w: Path) -> str:
+    """A plan folder `tsreg plan` wrote from the workspace's tangent warp."""
+    argv = ["plan", str(w / "tangent.warp.json"), "--out", str(w / "plan")]
+    assert CliRunner().invoke(app, argv).exit_code == 0
+    return str(w / "plan")
+
+
+def simulate(out: Callable[[Path], str], *, plot: bool = False) -> Argv:
+    def argv(w: Path) -> list[str]:
+        plan, test = planned(w), str(w / "test.nodes.json")
+        if plot:
+            return ["simulate", plan, "--test", test, "--out", str(w / "s.json"), "--plot", out(w)]
+        return ["simulate", plan, "--test", test, "--out", out(w)]
+
+    return argv
+
+
+def program_as(name: str, content: Callable[[Path], None]) -> Argv:
+    """simulate on a plan whose program ``name`` was replaced by ``content``."""
+
+    def argv(w: Path) -> list[str]:
+        plan = Path(planned(w))
+        (plan / name).unlink()
+        content(plan / name)
+        return ["simulate", str(plan), "--test", str(w / "test.nodes.json"), "--out",
+                str(w / "s.json")]  # fmt: skip
+
+    return argv
+
+
 def truncated_mcap(w: Path) -> str:
     data = (REPO / "sample_data" / "rope_straighten" / "test_2.mcap").read_bytes()
     return str(write(w, "cut.mcap", data[: len(data) // 3]))
@@ -103,6 +156,7 @@ def alias_bomb() -> str:
 
 
 NODES = ("nodes", 3, 0)
+SEVEN = range(7)
 TOO_LONG = "x" * 300
 
 MALFORMED = [
@@ -111,6 +165,12 @@ MALFORMED = [
     Case("nodes: strings and booleans as coordinates",
          tangent_of(nodes_variant(("nodes", 3), ["0.1", True, 0.0])), 2,
          r"bad\.nodes\.json: nodes\[3\]\[[01]\]: Input should be a valid number", lines=2),
+    Case("nodes: all at one point", tangent_of(nodes_variant(("nodes",), [[0.4, 0.1, 0.0]] * 5)),
+         2, r"bad\.nodes\.json: nodes: Value error, all 5 nodes lie at one table-plane position"),
+    Case("nodes: one vertical line (a hanging rope, nothing on the table)",
+         lambda w: ["register", str(w / "train.nodes.json"), nodes_variant(("nodes",), [
+             [0.4, 0.1, 0.01 * k] for k in range(8)])(w), "--out", str(w / "r.json")], 2,
+         r"bad\.nodes\.json: nodes: .*all 8 nodes lie at one table-plane position \(0\.4, 0\.1\)"),
     Case("json: a key given twice",
          tangent_of(text_file("dup.json", '{"nodes": [[0,0,0],[1,0,0],[2,0,0]], "nodes": []}')),
          2, r"dup\.json: not valid JSON: duplicate key 'nodes'"),
@@ -130,6 +190,10 @@ MALFORMED = [
          lambda w: ["plan", str(w / "tangent.warp.json"), "--out", str(w / "plan"), "--cell",
                     str(write(w, "cell.yaml", "speeds: {}\nspeeds: {}\n"))], 2,
          r"cell\.yaml: not valid YAML: duplicate key 'speeds' at line 2 column 1"),
+    Case("cell: the hand-shake input is the gripper's closed sensor",
+         lambda w: ["plan", str(w / "tangent.warp.json"), "--out", str(w / "plan"), "--cell",
+                    cell_variant(("left", "handshake", "in_di"), 101)(w)], 2,
+         r"cell\.json: left: Value error, handshake\.in_di DI\[101\] is also gripper\.closed_di"),
     Case("yaml: aliases expanding to 10^8 values",
          lambda w: ["plan", str(w / "tangent.warp.json"), "--out", str(w / "plan"), "--cell",
                     str(write(w, "bomb.yaml", alias_bomb()))], 2,
@@ -140,8 +204,18 @@ MALFORMED = [
          plan_of(warp_variant(("steps", 0, "target", "stamp_ns"), 2**63)), 2,
          r"target\.stamp_ns: Input should be less than or equal to 9223372036854775807"),
     Case("warp: a target of another node count",
-         plan_of(warp_variant(("steps", 0, "target", "nodes"), [[0, 0, 0]] * 7)), 2,
+         plan_of(warp_variant(("steps", 0, "target", "nodes"), [[0.01 * k, 0, 0] for k in SEVEN])),
+         2,
          r"steps\[0\]: Value error, the target has 7 nodes and the state it starts from 50"),
+    Case("registration: a tangent one relabelled cartesian",
+         registration_variant(("space",), "cartesian"), 2,
+         r"bad\.reg\.json: moving: training point \d+ is .* from where a cartesian-space "
+         r"registration with its params puts it"),
+    Case("registration: params.scaling.index_scale edited",
+         registration_variant(("params", "scaling", "index_scale"), 20.0), 2,
+         r"bad\.reg\.json: moving: .*space, params and moving do not belong together"),
+    Case("registration: params.prealign switched on",
+         registration_variant(("params", "prealign"), True), 2, r"bad\.reg\.json: moving: "),
     Case("demonstration: W/P/R of 1e300 degrees",
          lambda w: ["warp", str(variant(w, "demo.json", "bad.json", _set(
              ("steps", 0, "keyframes", 0, "wpr_deg"), [1e300, 0, 0]))),
@@ -208,11 +282,33 @@ BAD_OUTPUTS = [
     Case("plan --out a folder tsreg did not write",
          lambda w: ["plan", str(w / "tangent.warp.json"), "--out", folder_of_mine(w)],
          1, r"plan: exists and was not written by tsreg \(it has no \.tsreg-output\)"),
+    Case("simulate --out one of the plan's programs",
+         simulate(lambda w: str(w / "plan" / "TSREG_L.LS")), 2,
+         r"plan/TSREG_L\.LS: is the input .*plan/TSREG_L\.LS; tsreg never overwrites"),
+    Case("simulate --plot a program, named through ..",
+         simulate(lambda w: str(w / "plan" / ".." / "plan" / "TSREG_R.LS"), plot=True), 2,
+         r"TSREG_R\.LS: is the input .*plan/TSREG_R\.LS"),
+    Case("simulate: a program that is a link to /dev/zero",
+         program_as("TSREG_L.LS", lambda p: p.symlink_to("/dev/zero")), 2,
+         r"TSREG_L\.LS: is a character device, expected a \.LS file"),
     Case("plan --out an existing file", lambda w: ["plan", str(w / "tangent.warp.json"), "--out",
          str(w / "demo.json")], 1, r"demo\.json: cannot write: is a file, expected a folder"),
 ]  # fmt: skip
 
-CASES = MALFORMED + EXTREME_OPTIONS + BAD_OUTPUTS
+USAGE = [
+    Case("an option value that is not a number", register("--beta", "abc"), 2,
+         r"Invalid value for '--beta': .*a number \(`tsreg register -h` lists its options\)"),
+    Case("an unknown option", register("--bogus"), 2, r"No such option: --bogus"),
+    Case("a missing required option",
+         lambda w: ["simulate", planned(w), "--out", str(w / "s.json")], 2,
+         r"^tsreg simulate: error: Missing option '--test'"),
+    Case("a missing argument", lambda w: ["register", str(w / "train.nodes.json")], 2,
+         r"Missing argument 'test'"),
+    Case("a choice not offered", register("--space", "polar"), 2,
+         r"Invalid value for '--space': .*'polar' is not one of 'tangent', 'cartesian'"),
+]  # fmt: skip
+
+CASES = MALFORMED + EXTREME_OPTIONS + BAD_OUTPUTS + USAGE
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c.id for c in CASES])

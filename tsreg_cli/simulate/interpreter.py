@@ -48,6 +48,11 @@ ROTATION_DEG_S = 180.0
 MAX_INSTRUCTIONS = 100_000
 """Instructions one program may execute before it is stopped as an endless loop."""
 
+MAX_MOTIONS = 1_000
+"""Motions one program may execute before it is stopped as an endless loop (a plan's program
+makes about eight per step; each motion is solved and sampled, so a loop of motions would
+run for hours before MAX_INSTRUCTIONS stopped it)."""
+
 FOREVER = 1e9
 """The bound, seconds, of a WAIT without TIMEOUT."""
 
@@ -403,6 +408,20 @@ def handshake_answered(ctx: ArmContext, state: ArmState, met: float | None) -> S
     return waited(ctx, state, ins, line, met=met, kind="handshake_timeout")
 
 
+def _early_grip(ctx: ArmContext, segments: list[Segment], grip: GripEvent) -> list[Violation]:
+    """A gripper output straight after a CNT motion: the controller sets it as the arm starts
+    rounding that point, before the arm arrives, so the jaws do not act where modelled."""
+    if not segments or not segments[-1].blended:
+        return []
+    seg = segments[-1]
+    action = "close" if grip.closed else "open"
+    message = (
+        f"the gripper is told to {action} right after the CNT move of line {seg.line}: the "
+        f"controller sets the output before the arm arrives there; end that move FINE"
+    )
+    return [_violation(ctx, grip.line, seg.t1, "blend", message)]
+
+
 def arm_process(
     program: Program, arm: Arm, arm_cell: ArmCell, cell: Cell
 ) -> Generator[SyncRequest, float | None, ArmTrace]:
@@ -413,7 +432,7 @@ def arm_process(
     grips: list[GripEvent] = []
     violations: list[Violation] = []
     for _ in range(MAX_INSTRUCTIONS):
-        if not running(ctx, state):
+        if not running(ctx, state) or len(segments) >= MAX_MOTIONS:
             break
         step = execute(ctx, state)
         if isinstance(step.request, WaitSync):
@@ -425,10 +444,10 @@ def arm_process(
             segments.append(step.segment)
         if step.grip is not None:
             grips.append(step.grip)
+            violations += _early_grip(ctx, segments, step.grip)
         violations += step.violations
-    else:
-        if running(ctx, state):
-            violations.append(_violation(ctx, state.pc + 1, state.clock, "io", "endless loop"))
+    if running(ctx, state):
+        violations.append(_violation(ctx, state.pc + 1, state.clock, "io", "endless loop"))
     return ArmTrace(arm, program.name, ctx.home, segments, grips, violations, state.clock)
 
 
