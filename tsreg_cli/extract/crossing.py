@@ -6,13 +6,13 @@ nearest the previous length, with the most coverage, wins.
 """
 
 import itertools
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from tsreg_cli.arrays import FloatArray
 from tsreg_cli.extract.curve import tracked_s, walk, walked_s
-from tsreg_cli.polyline import arc_length
+from tsreg_cli.polyline import arc_length, resample
 
 WALK_GRIDS = (
     0.7,
@@ -40,10 +40,13 @@ def order_crossing(
     voxel: float,
     fit: Callable[[FloatArray], FloatArray],
     linked: FloatArray | None,
+    shapes: Sequence[FloatArray] = (),
 ) -> FloatArray:
     """The nodes of the best ordering; ``fit`` turns arc-length coordinates (K,) into nodes.
-    ``linked`` is the path the one-frame ordering through crossings found, if any."""
+    ``linked`` is the path the one-frame ordering through crossings found, if any; ``shapes``
+    are nodes (n, 3) found otherwise (a folded edge), scored with the walks."""
     scored = [(fit(tracked_s(points, tracked)), TRACKED_COVERAGE)]
+    scored += [(s, coverage(points, resample(s, 8 * len(s)), voxel)) for s in shapes]
     if linked is not None:
         scored.append((fit(walked_s(points, linked)), coverage(points, linked, voxel)))
     for scale, planar in itertools.product(WALK_GRIDS, (True, False)):
@@ -63,8 +66,6 @@ def strays(points: FloatArray, nodes: FloatArray) -> float:
     """The fraction of the points (K, 3) farther than ``STRAY_M`` from the curve through the
     nodes (n, 3): a wrong order cuts corners and leaves strands unexplained."""
     from scipy.spatial import cKDTree
-
-    from tsreg_cli.polyline import resample
 
     gap, _ = cKDTree(resample(nodes, 8 * len(nodes))).query(points)
     return float(np.mean(gap > STRAY_M))

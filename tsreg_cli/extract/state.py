@@ -3,7 +3,8 @@
 The object's points are cleaned (open3d), ordered end to end by one frame's spanning path,
 reduced to a smoothed centreline, moved from the seen surface to the axis, resampled and
 directed. A state whose single-frame length differs from the previous state's crossed itself:
-it is ordered with the nodes tracked up to it instead (:mod:`tsreg_cli.extract.crossing`).
+it is ordered with the nodes tracked up to it instead (:mod:`tsreg_cli.extract.crossing`); a
+cloth's hem seen shorter may also be folded onto itself (:mod:`tsreg_cli.extract.fold`).
 """
 
 from collections.abc import Sequence
@@ -23,6 +24,7 @@ from tsreg_cli.extract.curve import (
     tracked_s,
     walked_s,
 )
+from tsreg_cli.extract.fold import folded_nodes
 from tsreg_cli.extract.links import crossing_path
 from tsreg_cli.extract.points import Cloud, Seeing, fused, object_points, outlined
 from tsreg_cli.extract.source import Images
@@ -79,9 +81,11 @@ def state_nodes(
         # frame, and they compete with the one-frame ordering.
         length = previous.length or arc_length(previous.nodes)
         if linked is not None or abs(arc_length(nodes) - length) > SAME_LENGTH * length:
-            nodes = order_crossing(
-                points, previous.tracked, length, curve.link_voxel_m, fit, linked
-            )
+            # A cloth's hem seen shorter than it is may be folded onto itself.
+            blur = curve.bin_m * curve.smooth_bins / 2
+            folded = folded_nodes(nodes, length, previous.tracked, blur) if flat else None
+            nodes = order_crossing(points, previous.tracked, length, curve.link_voxel_m, fit,
+                                   linked, () if folded is None else (folded,))  # fmt: skip
     return orient(nodes, previous.nodes, curve)
 
 
