@@ -66,16 +66,11 @@ $(eval $(call training,cloth_unfold,$(SAMPLE)/cloth_unfold/train.mcap,$(SAMPLE)/
 $(foreach t,$(STRAIGHTEN_TESTS),$(eval $(call experiment,rope_straighten/$(call name,$(t)),$(SAMPLE)/rope_straighten/train.bag,$(SAMPLE)/rope_straighten/$(t),$(SAMPLE)/rope_straighten/extract.yaml)))
 $(foreach t,$(KNOT_TESTS),$(eval $(call experiment,rope_knot/$(call name,$(t)),$(SAMPLE)/rope_knot/train.bag,$(SAMPLE)/rope_knot/$(t),$(SAMPLE)/rope_knot/extract.yaml)))
 $(foreach t,$(UNFOLD_TESTS),$(eval $(call experiment,cloth_unfold/$(call name,$(t)),$(SAMPLE)/cloth_unfold/train.mcap,$(SAMPLE)/cloth_unfold/$(t),$(SAMPLE)/cloth_unfold/extract.yaml)))
-# Cloth folding: the extractor does not yet follow the folded, two-layer edge of the training's
-# last state, so the training is the recording's perfect extraction (sample_data/cloth_fold/
-# train.truth/, written by `tsreg sample`); the test cloths are extracted from their recordings.
-# The test cloths lie turned against the training (up to 15 degrees): the demonstration is turned
-# onto each first (--prealign), or the warp would turn the bottom layer the other arm holds.
-FOLD_TRUTH := $(SAMPLE)/cloth_fold/train.truth
-$(OUT)/cloth_fold/train/demo.json: $(wildcard $(FOLD_TRUTH)/*.json) | $(STAMP)
-	mkdir -p $(@D) && cp $(FOLD_TRUTH)/*.json $(@D)/
-	$(call tangents,$(@D))
-$(foreach t,$(FOLD_TESTS),$(eval $(call experiment,cloth_fold/$(call name,$(t)),$(FOLD_TRUTH),$(SAMPLE)/cloth_fold/$(t),$(SAMPLE)/cloth_fold/extract.yaml,--prealign)))
+# Cloth folding: the test cloths lie turned against the training (up to 15 degrees): the
+# demonstration is turned onto each first (--prealign), or the warp would turn the bottom layer
+# the other arm holds.
+$(eval $(call training,cloth_fold,$(SAMPLE)/cloth_fold/train.bag,$(SAMPLE)/cloth_fold/extract.yaml))
+$(foreach t,$(FOLD_TESTS),$(eval $(call experiment,cloth_fold/$(call name,$(t)),$(SAMPLE)/cloth_fold/train.bag,$(SAMPLE)/cloth_fold/$(t),$(SAMPLE)/cloth_fold/extract.yaml,--prealign)))
 # the same pairs with the paper's text read literally
 $(foreach t,$(STRAIGHTEN_TESTS),$(eval $(call experiment,text/rope_straighten/$(call name,$(t)),$(SAMPLE)/rope_straighten/train.bag,$(SAMPLE)/rope_straighten/$(t),$(SAMPLE)/rope_straighten/extract.yaml,$(TEXT_FLAGS),$(TEXT_CARTESIAN))))
 $(foreach t,$(KNOT_TESTS),$(eval $(call experiment,text/rope_knot/$(call name,$(t)),$(SAMPLE)/rope_knot/train.bag,$(SAMPLE)/rope_knot/$(t),$(SAMPLE)/rope_knot/extract.yaml,$(TEXT_FLAGS),$(TEXT_CARTESIAN))))

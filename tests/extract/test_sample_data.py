@@ -21,23 +21,11 @@ LOOP_FAILS = pytest.mark.xfail(
 )
 
 
-FOLD_FAILS = pytest.mark.xfail(
-    strict=True,
-    reason="the folded, two-layer edge: the extractor follows only the hem it sees, so the folded "
-    "state comes out 0.185 m of the 0.36 m edge (the bottom layer under the top one is not "
-    "followed through the occlusion); make fold reads train.truth/ instead",
-)
-
-
-def _marks(group: str, name: str) -> tuple[pytest.MarkDecorator, ...]:
-    if name == "test_loop":
-        return (LOOP_FAILS,)
-    return (FOLD_FAILS,) if (group, name) == ("cloth_fold", "train") else ()
-
-
 @pytest.mark.parametrize(
-    "name", [pytest.param(f"{s.group}/{s.name}", marks=_marks(s.group, s.name)) for s in SAMPLES]
-)
+    "name",
+    [pytest.param(f"{s.group}/{s.name}", marks=(LOOP_FAILS,) if s.name == "test_loop" else ())
+     for s in SAMPLES],
+)  # fmt: skip
 def test_nodes_match_ground_truth(name: str) -> None:
     sample = next(s for s in SAMPLES if f"{s.group}/{s.name}" == name)
     folder = SAMPLE_DATA / sample.group

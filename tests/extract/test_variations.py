@@ -17,10 +17,9 @@ from tsreg_cli.sample.variations import SEEDS, VARIATIONS, Variation, variation
 # three crossings close together (not yet ordered right from one frame), and one seed of the
 # knot training started crossed (its third state 6.7 mm). The occluded-one recording is the
 # comparison for occluded-two, meant to fail. The closed-loop knot recording's middle states are
-# the playback's own knot (tests/extract/test_sample_data.py says why they miss). The cloth
-# folding training's folded state: the bottom layer under the top one is not followed yet.
+# the playback's own knot (tests/extract/test_sample_data.py says why they miss).
 KNOWN = {"crossing/three", "crossing/knot-2", "crossing/knot-4", "cameras/occluded-one",
-         "shipped/rope_knot.test_loop", "shipped/cloth_fold.train"}  # fmt: skip
+         "shipped/rope_knot.test_loop"}  # fmt: skip
 KNOWN_SEEDS = {("crossing/train-crossed", 13)}
 CHECKED = [(v.key, seed) for v in VARIATIONS for seed in SEEDS
            if v.key not in KNOWN and (v.key, seed) not in KNOWN_SEEDS]  # fmt: skip

@@ -52,8 +52,6 @@ SAMPLES: tuple[SampleRecording, ...] = (
                     _16, 303),
     SampleRecording("cloth_unfold", "test_narrow", lambda: unfold("test_narrow"), "ros2-mcap",
                     ImageOptions(depth="32FC1"), 304),
-    # The extractor does not yet follow the folded, two-layer edge (the bottom layer under the
-    # top one): `make fold` reads the training from train.truth/ instead.
     SampleRecording("cloth_fold", "train", lambda: fold("train"), "ros1", _16, 401, True),
     SampleRecording("cloth_fold", "test_small", lambda: fold("test_small"), "mcap",
                     ImageOptions(colour="bgr8"), 402),
