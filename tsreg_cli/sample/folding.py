@@ -93,16 +93,25 @@ def fold(name: str, rest: int = 2) -> ScenePlan:
             "cloth_edge", f"cloth folding, test scene {name}", table_and_clutter([]),
             tuple(rest_frames(layout.mesh(0.0), 3)), (flat,), (), layout.width, Camera(),
         )  # fmt: skip
+    return folding_training(
+        layout,
+        "cloth folding, training: the right arm holds the far edge at its middle, the left arm "
+        "lays the +y far corner onto the -y one",
+        rest,
+    )
+
+
+def folding_training(layout: HalfFold, description: str, rest: int = 2) -> ScenePlan:
+    """The folding demonstration on ``layout``: flat, folded, and the frames between."""
     frames = rest_frames(layout.mesh(0.0), rest)
     frames += fold_frames(layout)
     frames += rest_frames(layout.mesh(np.pi), rest)
     return ScenePlan(
         "cloth_edge",
-        "cloth folding, training: the right arm holds the far edge at its middle, the left arm "
-        "lays the +y far corner onto the -y one",
+        description,
         table_and_clutter([]),
         tuple(frames),
-        (flat, layout.edge_nodes(np.pi, NODES)),
+        (layout.edge_nodes(0.0, NODES), layout.edge_nodes(np.pi, NODES)),
         (),
         layout.width,
         Camera(),

@@ -21,6 +21,7 @@ from tsreg_cli.models.extract_config import (
 )
 from tsreg_cli.sample.camera import Camera, looking_at, looking_down
 from tsreg_cli.sample.catalog import CONFIGS
+from tsreg_cli.sample.folding import HalfFold, folding_training
 from tsreg_cli.sample.frames import sensor_frames
 from tsreg_cli.sample.meshes import gripper
 from tsreg_cli.sample.messages import ImageOptions, Streams
@@ -199,6 +200,10 @@ def _cloth_config(yaw: float) -> ExtractConfig:
             )
         }
     )
+
+
+def _folding(layout: HalfFold) -> ScenePlan:
+    return folding_training(layout, "cloth folding, training on a cloth unlike the shipped one")
 
 
 def _half_res() -> ScenePlan:
@@ -430,6 +435,20 @@ VARIATIONS: tuple[Variation, ...] = (
         lambda: _cloth(-15.0, 0.020, 0.30, (0.1, 0.1), angle=0.0),
         _cloth_config(-15.0),
         what="unfolded cloth turned -15 deg, hem 20 mm",
+    ),
+    Variation(
+        "folding",
+        "wide-turned+20",
+        lambda: _folding(HalfFold(0.36, 0.08, 0.30, 0.42, 0.0, 0.0, yaw_deg=20.0, setback=0.12)),
+        CONFIGS["cloth_fold"],
+        what="folding training: 42 cm hem turned 20 deg, 15 cm laid on 27 cm",
+    ),
+    Variation(
+        "folding",
+        "short-flap-10",
+        lambda: _folding(HalfFold(0.40, 0.10, 0.24, 0.32, 0.0, 0.0, yaw_deg=-10.0, setback=0.28)),
+        CONFIGS["cloth_fold"],
+        what="folding training: 32 cm hem turned -10 deg, 2 cm laid on 30 cm",
     ),
     Variation("camera", "half-res", _half_res, _KNOT, what="320 x 240, fx = fy = 262.5"),
     Variation(
