@@ -153,13 +153,14 @@ def test_the_sparse_correspondence_is_the_renormalised_posterior_and_drops_what_
 def test_a_centroid_no_window_reaches_keeps_its_best_target_in_the_correspondence() -> None:
     # a training rope longer than the test rope: its last nodes are far beyond every target
     # along the axis, so no window holds them, yet warp's grasp node is their column's argmax
-    t = np.linspace(0.0, 1.0, 400)
+    # (sizes above one block: a problem one block holds is not windowed)
+    t = np.linspace(0.0, 1.0, 800)
     X = np.column_stack([t, 0.05 * np.sin(4 * t)])
-    u = np.linspace(0.0, 1.3, 300)
+    u = np.linspace(0.0, 1.3, 600)
     Z = np.column_stack([u, 0.05 * np.sin(4 * u)])
     sigma2 = 1e-5
     stats = expectation(prepare_target(X), Z, sigma2, 0.0, Capture(min_weight=1e-12))
-    assert stats.pairs < 0.2 * 400 * 300 and stats.correspondence is not None
+    assert stats.pairs < 0.2 * 800 * 600 and stats.correspondence is not None
     C = stats.correspondence
     beyond = Z[:, 0] > 1.0 + 1e-9
     assert beyond.sum() > 60

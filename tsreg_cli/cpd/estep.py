@@ -89,6 +89,8 @@ class Target(NamedTuple):
     aug: FloatArray  # (N, D + 2) [x, 1, |x|^2], sorted
     axis: FloatArray  # (D,) unit principal direction
     u: FloatArray  # (N,) sorted projections on the axis
+    lo: FloatArray  # (D,) per-coordinate minimum (bounding box, for the clamp test)
+    hi: FloatArray  # (D,) per-coordinate maximum
 
 
 def prepare_target(X: FloatArray) -> Target:
@@ -104,7 +106,7 @@ def prepare_target(X: FloatArray) -> Target:
     aug[:, :D] = X[order]
     aug[:, D] = 1.0
     aug[:, D + 1] = xx[order]
-    return Target(X, xx, order, aug, axis, projection[order])
+    return Target(X, xx, order, aug, axis, projection[order], X.min(axis=0), X.max(axis=0))
 
 
 Block = tuple[int, int, int, int]
@@ -144,6 +146,10 @@ def _merge_chunks(starts: IntArray, ends: IntArray, lo: IntArray, hi: IntArray) 
 def plan_blocks(target: Target, Z: FloatArray, sigma2: float) -> tuple[_Plan, FloatArray]:
     """The blocks of one E-step and the centroids (M, D) in the order the blocks use."""
     N, M = target.aug.shape[0], Z.shape[0]
+    if N * M <= BLOCK_ELEMENTS:
+        # One block holds every pair: planning windows costs more than the exponents it skips
+        # (tracking a 50-node rope through ~1,500 points: the E-step took 3.3x as long).
+        return _full_plan(N, M), Z
     radius = math.sqrt(2.0 * sigma2 * SKIP_EXPONENT)
     if radius >= target.u[-1] - target.u[0] or N < 2 * CHUNK_ROWS:
         return _full_plan(N, M), Z
@@ -175,9 +181,9 @@ class _Setup(NamedTuple):
     posterior: FloatArray | None  # (N, M) sorted rows and centroids, written by every block
 
 
-def _reach2(X: FloatArray, Z: FloatArray) -> float:
-    """An upper bound of every squared distance between points of X and of Z."""
-    reach = np.maximum(X.max(axis=0) - Z.min(axis=0), Z.max(axis=0) - X.min(axis=0))
+def _reach2(target: Target, Z: FloatArray) -> float:
+    """An upper bound of every squared distance between the targets and the points of Z."""
+    reach = np.maximum(target.hi - Z.min(axis=0), Z.max(axis=0) - target.lo)
     return float(reach @ reach)
 
 
@@ -361,7 +367,7 @@ def expectation(
         Zs=Zs,
         c=outlier_constant(sigma2, w, M, N, D),
         tau=M * math.exp(-plan.error_exponent) / RELIABLE,
-        clamp=_reach2(target.aug[:, :D], Zs) > 2.0 * sigma2 * CLAMP_FREE,
+        clamp=_reach2(target, Zs) > 2.0 * sigma2 * CLAMP_FREE,
         capture=capture,
         Pt1=np.empty(N),
         log_total=np.empty(N if capture.min_weight > 0.0 else 0),
