@@ -37,23 +37,32 @@ def file_kind(mode: int) -> str:
     return next((name for test, name in _KINDS if test(mode)), "not a regular file")
 
 
-def read_text(path: Path) -> str:
-    """The UTF-8 text of ``path``: a regular file or a pipe, at most MAX_INPUT_BYTES."""
+def read_bounded(path: Path, *, limit: int, expected: str, what: str, pipes: bool) -> bytes:
+    """The bytes of ``path``, a regular file (or a pipe, when ``pipes``) of at most ``limit``
+    bytes; the messages say ``expected <expected>`` of another kind of file and name ``what``
+    (``a JSON or YAML file``) when it is too large."""
     try:
         mode = os.stat(path).st_mode
-        if not (stat.S_ISREG(mode) or stat.S_ISFIFO(mode)):
-            raise InputFileError(f"{path}: is {file_kind(mode)}, expected a file")
+        if not (stat.S_ISREG(mode) or (pipes and stat.S_ISFIFO(mode))):
+            raise InputFileError(f"{path}: is {file_kind(mode)}, expected {expected}")
         with open(path, "rb") as fh:
-            data = fh.read(MAX_INPUT_BYTES + 1)
+            data = fh.read(limit + 1)
     except FileNotFoundError:
         raise InputFileError(f"{path}: no such file") from None
     except OSError as exc:
         raise InputFileError(f"{path}: cannot read: {exc.strerror or exc}") from None
-    if len(data) > MAX_INPUT_BYTES:
+    if len(data) > limit:
         raise InputFileError(
-            f"{path}: larger than {MAX_INPUT_BYTES // 2**20} MiB, the most tsreg reads of a "
-            "JSON or YAML file"
+            f"{path}: larger than {limit // 2**20} MiB, the most tsreg reads of {what}"
         )
+    return data
+
+
+def read_text(path: Path) -> str:
+    """The UTF-8 text of ``path``: a regular file or a pipe, at most MAX_INPUT_BYTES."""
+    data = read_bounded(
+        path, limit=MAX_INPUT_BYTES, expected="a file", what="a JSON or YAML file", pipes=True
+    )
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:

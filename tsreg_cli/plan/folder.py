@@ -1,7 +1,5 @@
 """A plan folder as `tsreg plan` writes it: ``manifest.json`` and the .LS programs it names."""
 
-import os
-import stat
 from pathlib import Path
 from typing import NamedTuple
 
@@ -11,7 +9,7 @@ from tsreg_cli.fanuc.parser import LsSyntaxError, parse_ls
 from tsreg_cli.fanuc.program import Program
 from tsreg_cli.fileio import load_model
 from tsreg_cli.files.guard import protect
-from tsreg_cli.files.reading import MAX_INPUT_BYTES, file_kind
+from tsreg_cli.files.reading import MAX_INPUT_BYTES, read_bounded
 from tsreg_cli.models.cell import Arm, Cell
 from tsreg_cli.models.report import PlanManifest
 from tsreg_cli.simulate.verdict import Goal
@@ -34,21 +32,9 @@ def read_program(path: Path) -> Program:
 
     The file becomes an input of the running command: no output may overwrite it."""
     protect(path)
-    try:
-        mode = os.stat(path).st_mode
-        if not stat.S_ISREG(mode):
-            raise InputFileError(f"{path}: is {file_kind(mode)}, expected a .LS file")
-        with open(path, "rb") as fh:
-            data = fh.read(MAX_PROGRAM_BYTES + 1)
-    except FileNotFoundError:
-        raise InputFileError(f"{path}: no such file") from None
-    except OSError as exc:
-        raise InputFileError(f"{path}: cannot read: {exc.strerror or exc}") from None
-    if len(data) > MAX_PROGRAM_BYTES:
-        raise InputFileError(
-            f"{path}: larger than {MAX_PROGRAM_BYTES // 2**20} MiB, the most tsreg reads of a "
-            ".LS program"
-        )
+    data = read_bounded(
+        path, limit=MAX_PROGRAM_BYTES, expected="a .LS file", what="a .LS program", pipes=False
+    )
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:

@@ -29,8 +29,7 @@ from tsreg_cli.registration.prealign import IDENTITY, PlanarRigid, planar_alignm
 from tsreg_cli.registration.register import (
     RegistrationOutcome,
     aligned_turns,
-    register_cartesian,
-    register_tangent,
+    register_in_space,
     state_digests,
 )
 from tsreg_cli.tangent.curve import arc_fractions, check_nodes, to_tangent
@@ -84,18 +83,6 @@ def fit_cost(outcome: RegistrationOutcome, train_nodes: int) -> float:
     return float(outcome.objective[-1] / n + np.log(train_nodes))
 
 
-def _register(
-    space: Space,
-    train: FloatArray,
-    test: FloatArray,
-    params: RegistrationParams,
-    progress: Progress,
-) -> RegistrationOutcome:
-    if space == "tangent":
-        return register_tangent(train, test, params, progress)
-    return register_cartesian(train, test, params, progress)
-
-
 def _in_order(
     space: Space,
     train: FloatArray,
@@ -105,10 +92,10 @@ def _in_order(
     progress: Progress,
 ) -> PairRegistration:
     if not reverse:
-        outcome = _register(space, train, test, params, progress)
+        outcome = register_in_space(space, train, test, params, progress)
         mismatch = direction_mismatch(train, test, outcome.matches)
         return PairRegistration(outcome, False, IDENTITY, mismatch, None)
-    outcome = _register(space, train, test[::-1], params, progress)
+    outcome = register_in_space(space, train, test[::-1], params, progress)
     mismatch = direction_mismatch(train, test[::-1], outcome.matches)
     flipped = outcome._replace(matches=outcome.matches.reversed_rows())
     return PairRegistration(flipped, True, IDENTITY, mismatch, None)

@@ -333,7 +333,7 @@ def register_tangent(
     )  # fmt: skip
 
 
-def register_states(
+def register_in_space(
     space: Space,
     train_nodes: FloatArray,
     test_nodes: FloatArray,
@@ -345,7 +345,17 @@ def register_states(
     progress : called as ``progress(iteration, max_iter)`` after every EM iteration.
     """
     if space == "tangent":
-        outcome = register_tangent(train_nodes, test_nodes, params, progress)
-    else:
-        outcome = register_cartesian(train_nodes, test_nodes, params, progress)
+        return register_tangent(train_nodes, test_nodes, params, progress)
+    return register_cartesian(train_nodes, test_nodes, params, progress)
+
+
+def register_states(
+    space: Space,
+    train_nodes: FloatArray,
+    test_nodes: FloatArray,
+    params: RegistrationParams,
+    progress: Progress = no_progress,
+) -> RegistrationOutcome:
+    """:func:`register_in_space`, recording the SHA-256 of both states registered."""
+    outcome = register_in_space(space, train_nodes, test_nodes, params, progress)
     return outcome._replace(states=state_digests(train_nodes, test_nodes))
