@@ -1,5 +1,6 @@
 # tsreg: every target sets up what it needs itself.
 SHELL := /bin/bash
+comma := ,
 .DEFAULT_GOAL := help
 
 VENV ?= .venv
@@ -8,7 +9,7 @@ TSREG := $(VENV)/bin/tsreg
 STAMP := $(VENV)/.installed
 OUT ?= out
 
-.PHONY: help setup system-deps demo builtin-demo test lint typecheck unit bench schema sample clean
+.PHONY: help lock setup system-deps demo builtin-demo test lint typecheck unit bench schema sample clean
 
 help:
 	@echo "make demo        - set up and run the rope straightening on the shipped sample data"
@@ -24,13 +25,27 @@ system-deps:
 	    || { echo "could not install libusb-1.0-0; install it as root" >&2; exit 1; }; \
 	fi
 
-$(STAMP): pyproject.toml | system-deps
+# The venv is installed from the lock (exact versions, with hashes), never from the ranges in
+# pyproject.toml: a fresh machine gets the same tools as CI. `make lock` updates the lock.
+LOCK := requirements-dev.txt
+LOCK_PYTHON := 3.11
+
+$(STAMP): $(LOCK) pyproject.toml | system-deps
+	@python3 -c 'import sys; sys.exit(sys.version_info[:2] != ($(subst .,$(comma),$(LOCK_PYTHON))))' \
+	  || { echo "$(LOCK) is locked for Python $(LOCK_PYTHON); python3 is $$(python3 -V)" >&2; exit 1; }
 	python3 -m venv $(VENV)
-	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[dev]'
+	$(PY) -m pip install -q --require-hashes -r $(LOCK)
+	$(PY) -m pip install -q --no-deps --no-build-isolation -e .
 	@touch $(STAMP)
 
 setup: $(STAMP)
+
+# Re-resolve every dependency (the dev tools included) to its newest release within pyproject's
+# ranges, for the Python and platform CI runs; review the diff, run make test, commit both files.
+lock: setup
+	$(VENV)/bin/uv pip compile pyproject.toml --extra dev --generate-hashes --upgrade \
+	  --python-version $(LOCK_PYTHON) --python-platform x86_64-unknown-linux-gnu \
+	  --custom-compile-command 'make lock' -o $(LOCK)
 
 DEMO_TRAIN := sample_data/rope_straighten/train.bag
 DEMO_TEST := sample_data/rope_straighten/test_1

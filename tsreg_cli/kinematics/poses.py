@@ -42,4 +42,5 @@ def yaw_matrix(xyz: tuple[float, float, float], yaw_deg: float) -> FloatArray:
 
 def wrap_deg(angle: FloatArray) -> FloatArray:
     """Angles wrapped into (-180, 180] degrees."""
-    return 180.0 - np.mod(180.0 - np.asarray(angle, dtype=float), 360.0)
+    wrapped: FloatArray = 180.0 - np.mod(180.0 - np.asarray(angle, dtype=np.float64), 360.0)
+    return wrapped

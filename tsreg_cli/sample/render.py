@@ -23,15 +23,15 @@ def render(camera: Camera, mesh: Mesh) -> Render:
 
     scene = o3d.t.geometry.RaycastingScene()
     scene.add_triangles(
-        o3d.core.Tensor(mesh.vertices.astype(np.float32)),  # type: ignore[call-overload]
-        o3d.core.Tensor(mesh.triangles.astype(np.uint32)),  # type: ignore[call-overload]
+        o3d.core.Tensor(mesh.vertices.astype(np.float32)),
+        o3d.core.Tensor(mesh.triangles.astype(np.uint32)),
     )
     rays = (
         _rays(camera)
         if camera.d
         else scene.create_rays_pinhole(
-            o3d.core.Tensor(camera.k),  # type: ignore[call-overload]
-            o3d.core.Tensor(np.linalg.inv(camera.world_from_camera)),  # type: ignore[call-overload]
+            o3d.core.Tensor(camera.k),
+            o3d.core.Tensor(np.linalg.inv(camera.world_from_camera)),
             camera.width,
             camera.height,
         )
@@ -62,4 +62,4 @@ def _rays(camera: Camera) -> Any:
     direction = local @ pose[:3, :3].T
     origin = np.broadcast_to(pose[:3, 3], direction.shape)
     rays = np.concatenate([origin, direction], axis=-1).astype(np.float32)
-    return o3d.core.Tensor(rays)  # type: ignore[call-overload]
+    return o3d.core.Tensor(rays)
