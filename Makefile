@@ -33,7 +33,7 @@ LOCK_PYTHON := 3.11
 $(STAMP): $(LOCK) pyproject.toml | system-deps
 	@python3 -c 'import sys; sys.exit(sys.version_info[:2] != ($(subst .,$(comma),$(LOCK_PYTHON))))' \
 	  || { echo "$(LOCK) is locked for Python $(LOCK_PYTHON); python3 is $$(python3 -V)" >&2; exit 1; }
-	python3 -m venv $(VENV)
+	rm -rf $(VENV) && python3 -m venv $(VENV)
 	$(PY) -m pip install -q --require-hashes -r $(LOCK)
 	$(PY) -m pip install -q --no-deps --no-build-isolation -e .
 	@touch $(STAMP)
