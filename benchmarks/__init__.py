@@ -1,0 +1,1 @@
+"""Benchmarks and the scripts that write docs/results/ (development tooling, not tsreg)."""
