@@ -111,10 +111,19 @@ $(OUT)/fold.md: $(addsuffix /summary.json,$(FOLD_RUNS))
 $(OUT)/REPORT.md: $(addsuffix /summary.json,$(ALL_RUNS))
 	$(TSREG) report $(ALL_RUNS) --out $@
 
+# The pages of docs/results/ every number of the docs comes from (benchmarks/experiments.py:
+# read from the run folders, never typed in; tests/results/test_experiments_page.py checks them
+# against the runs the test suite makes).
+RESULTS_DIR ?= docs/results
+EXPERIMENTS_PAGE := $(PY) benchmarks/experiments.py
+
 .PHONY: straighten knot unfold fold experiments
 straighten: $(OUT)/straighten.md
 knot: $(OUT)/knot.md
 unfold: $(OUT)/unfold.md
 fold: $(OUT)/fold.md
+	$(EXPERIMENTS_PAGE) --fold $(FOLD_RUNS) --command 'make fold' --out $(RESULTS_DIR)/fold.md
 experiments: $(OUT)/REPORT.md
+	$(EXPERIMENTS_PAGE) --fold $(FOLD_RUNS) --command 'make experiments' --out $(RESULTS_DIR)/fold.md
+	$(EXPERIMENTS_PAGE) $(ALL_RUNS) --command 'make experiments' --out $(RESULTS_DIR)/experiments.md
 	@echo "report: $(OUT)/REPORT.md"

@@ -5,6 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from benchmarks.extract_accuracy import shipped_line, shipped_row
+from tests.results.pages import assert_on_extraction_page
 from tsreg_cli.extract import extract
 from tsreg_cli.fileio import load_model
 from tsreg_cli.models.extract_config import ExtractConfig
@@ -33,6 +35,10 @@ def test_nodes_match_ground_truth(name: str) -> None:
     cfg = load_model(folder / "extract.yaml", ExtractConfig)
     result = extract(folder / sample.filename, cfg)
     assert len(result.states) == len(truth.states)
+    loop = result.demonstration is None and len(truth.states) > 1
+    if not loop:  # the closed-loop one's line is checked by tests/pipeline/test_loop.py (no xfail)
+        row = shipped_row(sample.group, sample.name, result.states, truth.states, loop)
+        assert_on_extraction_page(shipped_line(row), "python benchmarks/extract_accuracy.py")
     for got, want in zip(result.states, truth.states, strict=True):
         a, b = np.array(got.nodes), np.array(want.nodes)
         assert np.mean(np.linalg.norm(a - b, axis=1)) < 0.005

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from tests.results.pages import assert_on_results_pages
 from tsreg_cli.cli import app
 from tsreg_cli.errors import PipelineError
 from tsreg_cli.extract import extract
@@ -60,6 +61,7 @@ def test_run_with_two_demonstrations_warps_from_the_chosen_one(tmp_path: Path) -
     assert result.exit_code == 0, result.stderr
     assert "2 demonstrations ranked by direction mismatch" in result.stderr
     assert f"1. {TRAINS[1]}: " in result.stderr and "<- chosen" in result.stderr
+    assert_on_results_pages(out)
     folder = RunFolder(out)
     selection = load_model(folder.selection, DemoSelection)
     assert selection.chosen.recording == str(TRAINS[1])

@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from tests.results.pages import assert_on_results_pages
 from tsreg_cli.cli import app
 from tsreg_cli.errors import PipelineError
 from tsreg_cli.fileio import load_model
@@ -44,6 +45,7 @@ def test_knot_test_recording_run_closed_and_open_loop(tmp_path: Path, loop: str)
     summary = load_model(folder.summary, RunSummary)
     failed = any(s.verdict == "fail" for s in summary.spaces)
     assert result.exit_code == (1 if failed else 0), result.stderr
+    assert_on_results_pages(out)
     states = folder.test_states()
     assert len(states) == 4  # the rope before each of the 4 steps
     warp = load_model(folder.space("tangent").warp, Warp)
@@ -64,12 +66,16 @@ def test_the_closed_loop_states_extracted_against_the_recorded_ones() -> None:
     state 2, whose end lies along the loop within a centimetre (README: the closed loop)."""
     import numpy as np
 
+    from benchmarks.extract_accuracy import shipped_line, shipped_row
+    from tests.results.pages import assert_on_extraction_page
     from tsreg_cli.extract import extract
     from tsreg_cli.models.extract_config import ExtractConfig
     from tsreg_cli.models.recording import RecordingTruth
 
     truth = load_model(SCENE / "test_loop.truth.json", RecordingTruth)
     got = extract(SCENE / "test_loop.bag", load_model(SCENE / "extract.yaml", ExtractConfig))
+    row = shipped_row("rope_knot", "test_loop", got.states, truth.states, loop=True)
+    assert_on_extraction_page(shipped_line(row), "python benchmarks/extract_accuracy.py")
     errors = []
     for state, want in zip(got.states, truth.states, strict=True):
         a, b = np.asarray(state.nodes), np.asarray(want.nodes)

@@ -13,6 +13,7 @@ import pytest
 from typer.testing import CliRunner
 
 from tests.goldens import assert_golden_text
+from tests.results.pages import assert_on_results_pages
 from tsreg_cli.cli import app
 from tsreg_cli.fileio import load_model
 from tsreg_cli.models.cell import Cell
@@ -52,6 +53,7 @@ def run(
         on_stage=on_stage,
     )
     assert RunFolder(out).load_summary() == summary
+    assert_on_results_pages(out)  # docs/results/ says what this run measured
     return {s.space: s for s in summary.spaces}
 
 
