@@ -15,7 +15,8 @@ help:
 	@echo "make demo        - set up and run the rope straightening on the shipped sample data"
 	@echo "make test        - set up and run lint, type checks and the whole test suite"
 	@echo "make experiments - the paper's experiments, both spaces (straighten, knot, unfold, fold)"
-	@echo "make bench       - benchmarks (ratios against baselines measured in the same run)"
+	@echo "make bench       - benchmarks (ratios against baselines measured in the same run),"
+	@echo "                   written to docs/results/benchmarks.md"
 
 # open3d needs libusb-1.0 at import time; install it when missing (we run as root on Debian).
 system-deps:
@@ -71,8 +72,10 @@ unit: setup
 
 test: lint typecheck unit
 
+# Every benchmarks/bench_*.py (each sets and names the cores and threads it runs on), then
+# docs/results/benchmarks.md from what they print; BENCH='--only cpd -- --quick' for a part.
 bench: setup
-	@for b in benchmarks/bench_*.py; do echo "== $$b"; OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 $(PY) $$b || exit 1; done
+	$(PY) benchmarks/run_benchmarks.py $(BENCH)
 
 schema: setup
 	$(TSREG) schema --out schemas

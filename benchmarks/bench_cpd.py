@@ -1,13 +1,21 @@
 """`tsreg register` against a bare pycpd process: whole processes, measured in the same run.
 
-Run: ``.venv/bin/python benchmarks/bench_cpd.py [--quick] [--runs R]`` (``make bench`` runs it).
+Run: ``.venv/bin/python benchmarks/bench_cpd.py [--quick] [--runs R]`` (``make bench`` runs it
+and puts what it prints, Markdown, on docs/results/benchmarks.md).
 
-What is compared, for each problem and for one BLAS thread and two (OPENBLAS_NUM_THREADS and
-OMP_NUM_THREADS exported to both processes):
+What is compared, for each problem, on one core and on two:
 
 - the whole process a user waits for: ``tsreg register TRAIN TEST --space S --out F`` against
   ``python benchmarks/pycpd_process.py`` (json, numpy and pycpd 2.0.0 only, the same point sets
   and lam / beta / w), started the same way;
+- with the threads each side runs set, not assumed: both processes run on N cores (their CPU
+  affinity, which is also what sets tsreg's E-step pool: one thread per available core,
+  ``cpd.em.available_cores``) with N BLAS threads (OPENBLAS_NUM_THREADS, OMP_NUM_THREADS and
+  MKL_NUM_THREADS exported to both). A probe started the same way reads what each side's
+  libraries really got (threadpoolctl) and the E-step pool; the bench stops if any differs
+  from N. Each row says the threads each side used: tsreg's E-step runs its pool only from
+  ``PARALLEL_MIN_PAIRS`` exponents on (one thread below), and the CPU / wall column shows how
+  many cores each process kept busy;
 - at a fixed iteration count: tsreg first runs to its own convergence, then both run exactly
   that many iterations (tsreg ``--max-iter K --tol 1e-300``, pycpd ``tolerance=0``); at 5,000
   nodes both run 10 iterations (pycpd needs 5-10 s per iteration there), unless ``--full``;
@@ -17,8 +25,9 @@ OMP_NUM_THREADS exported to both processes):
 - wall and CPU time (user + system of the child, ``os.wait4``) and peak RSS of each whole
   process; runs alternate tsreg, pycpd, tsreg, ... and the table gives the min and the median.
 
-The machine's load average is printed with every problem: other work on the same cores slows
-both processes, so compare the ratios, which are measured side by side.
+Other work on the same cores slows both processes, so compare the ratios, which are measured
+side by side; a goal verdict measured while other work shared the machine (benchmarks/results.py:
+more than half a runnable task or busy core per core) says "loaded: verdict not valid".
 """
 
 import argparse
@@ -34,6 +43,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.results import Window, pinned, verdict, window
+
 HERE = Path(__file__).resolve().parent
 TSREG = Path(sys.executable).parent / "tsreg"
 PYCPD = HERE / "pycpd_process.py"
@@ -43,6 +56,7 @@ LAM, BETA, W = 10.0, 1.0, 0.0  # tsreg's defaults (the paper's), given to pycpd 
 # also registers the reversed order in tangent space).
 SAME_PROBLEM = ("--no-normalize", "--orientation", "given")
 SLOW = 20.0  # s: a baseline run slower than this is run twice, not --runs times
+THREADS = (1, 2)  # cores, E-step pool and BLAS threads of each side, per row
 
 
 class Problem(NamedTuple):
@@ -61,11 +75,21 @@ class Run(NamedTuple):
     rss: float  # MiB, peak resident set
 
 
+BLAS_ENV = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def environment(threads: int) -> dict[str, str]:
+    return dict(os.environ, **dict.fromkeys(BLAS_ENV, str(threads)))
+
+
 def run(args: Sequence[str | Path], threads: int) -> Run:
-    env = dict(os.environ, OPENBLAS_NUM_THREADS=str(threads), OMP_NUM_THREADS=str(threads))
+    """One whole process with ``threads`` BLAS threads (on the cores the caller pinned)."""
     start = time.perf_counter()
     child = subprocess.Popen(
-        [str(a) for a in args], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+        [str(a) for a in args],
+        env=environment(threads),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
     )
     assert child.stderr is not None
     err = child.stderr.read()
@@ -74,6 +98,79 @@ def run(args: Sequence[str | Path], threads: int) -> Run:
     if os.waitstatus_to_exitcode(status) != 0:
         raise SystemExit(f"failed: {' '.join(map(str, args))}\n{err.decode()}")
     return Run(wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024.0)
+
+
+# What each side's process really gets: its BLAS libraries' thread counts (threadpoolctl) and,
+# for tsreg, the E-step pool (one thread per available core) and the size it is used from.
+PROBE = """
+import json
+import numpy
+{imports}
+from threadpoolctl import threadpool_info
+out = {{"blas": [[i["internal_api"], i["num_threads"]] for i in threadpool_info()
+                if i["user_api"] == "blas"]}}
+{extra}
+print(json.dumps(out))
+"""
+TSREG_PROBE = PROBE.format(
+    imports="import scipy.linalg\nfrom tsreg_cli.cpd.em import available_cores\n"
+    "from tsreg_cli.cpd.estep import PARALLEL_MIN_PAIRS",
+    extra='out["pool"] = available_cores()\nout["min_pairs"] = PARALLEL_MIN_PAIRS',
+)
+PYCPD_PROBE = PROBE.format(imports="import pycpd", extra="")
+
+
+class Threads(NamedTuple):
+    """The threads each side of a row really runs."""
+
+    cores: list[int]  # the CPU affinity of both processes
+    pool: int  # tsreg's E-step pool
+    estep: int  # the threads tsreg's E-step runs this problem on (the pool, or 1 below its size)
+    tsreg_blas: str  # each BLAS library tsreg's process loads, and its threads
+    pycpd_blas: str
+
+    def text(self) -> str:
+        return (
+            f"tsreg: E-step {self.estep} (pool {self.pool}), BLAS {self.tsreg_blas}; "
+            f"pycpd: BLAS {self.pycpd_blas}"
+        )
+
+
+def _probe(code: str, threads: int) -> dict[str, object]:
+    done = subprocess.run(
+        [sys.executable, "-c", code],
+        env=environment(threads),
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    found: dict[str, object] = json.loads(done.stdout)
+    return found
+
+
+def _blas(found: dict[str, object], threads: int, side: str) -> str:
+    libraries = found["blas"]
+    assert isinstance(libraries, list)
+    counts = {int(n) for _, n in libraries}
+    if counts != {threads}:
+        raise SystemExit(
+            f"{side}: asked for {threads} BLAS threads, its libraries have {libraries}"
+        )
+    return " / ".join(f"{name} {n}" for name, n in libraries)
+
+
+def probe(threads: int, cores: list[int], pairs: int) -> Threads:
+    """The threads each side gets on ``cores`` with ``threads`` BLAS threads; stops the bench
+    when any is not ``threads`` (the E-step pool included)."""
+    ours, theirs = _probe(TSREG_PROBE, threads), _probe(PYCPD_PROBE, threads)
+    pool, min_pairs = ours["pool"], ours["min_pairs"]
+    assert isinstance(pool, int) and isinstance(min_pairs, int)
+    if pool != threads:
+        raise SystemExit(f"tsreg: asked for an E-step pool of {threads}, it has {pool}")
+    estep = pool if pairs >= min_pairs else 1
+    return Threads(
+        cores, pool, estep, _blas(ours, threads, "tsreg"), _blas(theirs, threads, "pycpd")
+    )
 
 
 def save_nodes(path: Path, nodes: np.ndarray) -> None:
@@ -90,9 +187,10 @@ def rope(s: np.ndarray, phase: float, amplitude: float) -> np.ndarray:
 def bend(points: np.ndarray) -> np.ndarray:
     """A smooth non-rigid motion of about 2 cm (the ground truth of the Cartesian problems)."""
     x, y, _ = points.T
-    return points + np.column_stack(
+    moved: np.ndarray = points + np.column_stack(
         [0.02 * np.sin(6 * y) + 0.01, 0.015 * np.cos(5 * x) + 0.005, 0.01 * np.sin(4 * x)]
     )
+    return moved
 
 
 def sheet(n: int, rng: np.random.Generator) -> np.ndarray:
@@ -141,42 +239,38 @@ def stats(values: list[float]) -> tuple[float, float]:
 class Row(NamedTuple):
     problem: Problem
     threads: int
+    used: Threads
     iterations: int
     ours: list[Run]
     theirs: list[Run]
     note: str
+    load: Window
 
 
 def measure(p: Problem, threads: int, runs: int, folder: Path) -> Row:
     train, test, out = folder / "train.json", folder / "test.json", folder / "reg.json"
     save_nodes(train, p.train)
     save_nodes(test, p.test)
-    base = [TSREG, "register", train, test, "--space", p.space, "--out", out, *SAME_PROBLEM]
+    base: list[str | Path] = [TSREG, "register", train, test, "--space", p.space, "--out", out]
+    base += SAME_PROBLEM
     if p.space == "cartesian":
         base += ["--cartesian", "3d"]
-    run(base, threads)
-    iterations = p.fixed or registered(out)[1]
-    fixed = [*base, "--max-iter", str(iterations), "--tol", "1e-300"]
-    baseline = [
-        sys.executable,
-        PYCPD,
-        train,
-        test,
-        p.space,
-        iterations,
-        LAM,
-        BETA,
-        W,
-        folder / "p.npy",
-    ]
-    ours: list[Run] = []
-    theirs: list[Run] = []
-    for k in range(runs):
-        if k >= 2 and theirs and theirs[0].wall > SLOW:
-            break  # two alternating runs of a baseline this slow are enough for min and median
-        ours.append(run(fixed, threads))
-        if p.pycpd:
-            theirs.append(run(baseline, threads))
+    with pinned(threads) as cores, window() as load:
+        used = probe(threads, cores, len(p.train) * len(p.test))
+        run(base, threads)
+        iterations = p.fixed or registered(out)[1]
+        fixed = [*base, "--max-iter", str(iterations), "--tol", "1e-300"]
+        numbers = [str(x) for x in (iterations, LAM, BETA, W)]
+        baseline: list[str | Path] = [sys.executable, PYCPD, train, test, p.space, *numbers]
+        baseline.append(folder / "p.npy")
+        ours: list[Run] = []
+        theirs: list[Run] = []
+        for k in range(runs):
+            if k >= 2 and theirs and theirs[0].wall > SLOW:
+                break  # two alternating runs of a baseline this slow are enough for min and median
+            ours.append(run(fixed, threads))
+            if p.pycpd:
+                theirs.append(run(baseline, threads))
     moved, done = registered(out)
     assert done == iterations, (done, iterations)
     note = ""
@@ -184,28 +278,45 @@ def measure(p: Problem, threads: int, runs: int, folder: Path) -> Row:
         other = np.load(folder / "p.npy")
         if p.truth is not None:
             ours_mm, theirs_mm = 1e3 * error(moved, p.truth), 1e3 * error(other, p.truth)
-            note = f"error tsreg {ours_mm:.3f} mm, pycpd {theirs_mm:.3f} mm"
+            note = f"{ours_mm:.3f} / {theirs_mm:.3f} mm"
         else:
             note = f"results differ by {float(np.abs(moved - other).max()):.2g} (tangent units)"
     elif p.truth is not None:
-        ours_mm = 1e3 * error(moved, p.truth)
-        note = f"error tsreg {ours_mm:.3f} mm (pycpd not run: ~2.5 GB and ~40 s per iteration)"
-    return Row(p, threads, iterations, ours, theirs, note)
+        note = f"{1e3 * error(moved, p.truth):.3f} mm (pycpd not run: ~2.5 GB, ~40 s per iteration)"
+    return Row(p, threads, used, iterations, ours, theirs, note, load[0])
+
+
+HEADER = ["problem: `tsreg register --space ...`", "iterations (n)", "cores (n)",
+          "threads each side used", "tsreg wall, min / median (s)",
+          "pycpd wall, min / median (s)", "ratio pycpd / tsreg, min / median (x)",
+          "CPU / wall, tsreg / pycpd (cores)", "peak RSS, tsreg / pycpd (MiB)",
+          "ground-truth error, tsreg / pycpd", "other work on the machine"]  # fmt: skip
+
+
+def print_header() -> None:
+    print("| " + " | ".join(HEADER) + " |")
+    print("| " + " | ".join("---:" if h.endswith(")") else ":---" for h in HEADER) + " |")
 
 
 def print_row(r: Row) -> None:
     (ow, ow_med), (oc, _), (orss, _) = (stats([x[i] for x in r.ours]) for i in range(3))
-    line = (
-        f"{r.problem.name:<38} BLAS {r.threads} | {r.iterations:3d} it | tsreg wall "
-        f"{ow:7.3f} / {ow_med:7.3f} s, cpu {oc:6.2f} s, {orss:6.0f} MiB"
-    )
+    cells = [r.problem.name + (f" ({r.problem.fixed} fixed)" if r.problem.fixed else ""),
+             str(r.iterations), str(len(r.used.cores)), r.used.text(),
+             f"{ow:.3f} / {ow_med:.3f}"]  # fmt: skip
     if r.theirs:
         (tw, tw_med), (tc, _), (trss, _) = (stats([x[i] for x in r.theirs]) for i in range(3))
-        line += (
-            f" | pycpd {tw:7.2f} / {tw_med:7.2f} s, cpu {tc:6.2f} s, {trss:6.0f} MiB"
-            f" | x{tw / ow:6.1f} (min) x{tw_med / ow_med:6.1f} (median), memory 1/{trss / orss:.1f}"
-        )
-    print(f"{line}\n    {r.note}; load {os.getloadavg()[0]:.1f}", flush=True)
+        lo, med = ratio(r)
+        cells += [
+            f"{tw:.2f} / {tw_med:.2f}",
+            f"{lo:.1f} / {med:.1f}",
+            f"{oc / ow:.2f} / {tc / tw:.2f}",
+            f"{orss:.0f} / {trss:.0f} (1/{trss / orss:.1f})",
+        ]
+    else:
+        cells += ["not run", "-", f"{oc / ow:.2f} / -", f"{orss:.0f} / -"]
+    loaded = r.load.loaded()
+    cells += [r.note, f"loaded: {loaded}" if loaded else "none"]
+    print("| " + " | ".join(cells) + " |", flush=True)
 
 
 def ratio(r: Row) -> tuple[float, float]:
@@ -216,20 +327,23 @@ def ratio(r: Row) -> tuple[float, float]:
     )
 
 
-def verdict(goal: str, r: Row, measured: str, met: bool) -> None:
+def goal(label: str, r: Row, measured: str, met: bool) -> None:
     print(
-        f"  {goal:<32} {r.problem.name:<38} BLAS {r.threads}: {measured} -> "
-        f"{'met' if met else 'NOT met'}"
+        f"| {label} | {r.problem.name} | {len(r.used.cores)} | {r.used.text()} | {measured} | "
+        f"{verdict(met, r.load)} |"
     )
 
 
 def goals(rows: list[Row]) -> None:
-    print("\ngoals of issue 14 (whole process, same iterations; ratio = pycpd wall / tsreg wall):")
+    print("\nGoals of issue 14 (whole process, same iterations; ratio = pycpd wall / tsreg wall, "
+          "from the medians):\n")  # fmt: skip
+    print("| goal | problem | cores | threads each side used | measured | verdict |")
+    print("| :--- | :--- | ---: | :--- | :--- | :--- |")
 
     def speed(prefix: str, target: float, label: str) -> None:
         for r in (r for r in rows if r.problem.name.startswith(prefix) and r.theirs):
             lo, med = ratio(r)
-            verdict(label, r, f"x{lo:.1f} min, x{med:.1f} median", med >= target)
+            goal(label, r, f"x{lo:.1f} min, x{med:.1f} median", med >= target)
 
     speed("rope 200", 1.0, ">= 1x pycpd at 200 nodes")
     speed("rope 1,500", 10.0, ">= 10x at 1,000-2,000")
@@ -237,10 +351,10 @@ def goals(rows: list[Row]) -> None:
     speed("cloth 5,000", 50.0, ">= 50x at 5,000")
     for r in (r for r in rows if r.problem.name.startswith("cloth 5,000") and r.theirs):
         share = min(x.rss for x in r.ours) / min(x.rss for x in r.theirs)
-        verdict("<= 1/10 of pycpd peak memory", r, f"1/{1 / share:.1f}", share <= 0.1)
+        goal("<= 1/10 of pycpd peak memory", r, f"1/{1 / share:.1f}", share <= 0.1)
     for r in (r for r in rows if r.problem.name.startswith("cloth 10,000")):
         peak = max(x.rss for x in r.ours)
-        verdict("10,000 x 10,000 in under 1 GB", r, f"{peak:.0f} MiB peak", peak < 1024)
+        goal("10,000 x 10,000 in under 1 GB", r, f"{peak:.0f} MiB peak", peak < 1024)
 
 
 def main() -> None:
@@ -250,17 +364,25 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=3, help="alternating runs of each process")
     parser.add_argument("--only", default="", help="only the problems whose name starts so")
     args = parser.parse_args()
-    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
-    print(f"tsreg register vs a pycpd 2.0.0 process; {os.cpu_count()} cores, load {load}")
-    rows = []
+    available = len(os.sched_getaffinity(0))
+    print("`tsreg register` against a pycpd 2.0.0 process (`benchmarks/bench_cpd.py`): whole "
+          "processes, wall time min / median of alternating runs, each side on the cores and "
+          "with the threads its row gives.\n")  # fmt: skip
+    print_header()
+    rows, skipped = [], []
     with tempfile.TemporaryDirectory() as tmp:
         for p in problems(args.quick, args.full):
             if not p.name.startswith(args.only):
                 continue
             runs = args.runs if p.fixed == 0 or not p.pycpd else max(1, args.runs - 1)
-            for threads in (1, 2):
+            for threads in THREADS:
+                if threads > available:
+                    skipped.append(f"{p.name} on {threads} cores")
+                    continue
                 rows.append(measure(p, threads, runs, Path(tmp)))
                 print_row(rows[-1])
+    if skipped:
+        print(f"\nNot run ({available} core(s) available): {'; '.join(skipped)}.")
     goals(rows)
 
 

@@ -2,16 +2,28 @@
 
 Generates a long knotting recording (> 300 frames of 640 x 480, ROS 2 mcap storage) in a
 temporary folder, raw images and then JPEG colour with compressedDepth PNG, and times both on
-each; the bare decode of the compressed one includes Pillow's decoding, as extract's does.
+each; the bare decode of the compressed one includes Pillow's decoding, as extract's does. Both
+run on one core with one BLAS thread (benchmarks/results.py ``single_core``).
 """
 
 import io
+import os
+import sys
 import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
+os.environ["OMP_NUM_THREADS"] = "1"  # for the libraries loaded later as well
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.results import single_core, verdict, window
+
+AIM = 60.0  # frames/s on one core
 
 
 def _pixels(msg: Any) -> None:
@@ -73,16 +85,23 @@ def main() -> None:
     runs = [("raw rgb8 + 16UC1", ImageOptions(), CONFIGS["rope_knot"]),
             ("JPEG + compressedDepth PNG", ImageOptions(colour="jpeg", depth="compressedDepth"),
              compressed)]  # fmt: skip
+    print(
+        "`tsreg extract` with tracking on against rosbags' read + decode of the same recording "
+        "(`benchmarks/bench_extract.py`), best of three alternating runs each.\n"
+    )
+    print("| recording | threads | frames (n) | tracked (n) | rosbags read + decode (frames/s) | "
+          "extract (frames/s) | extract / decode time (x) | aim >= 60 frames/s |")  # fmt: skip
+    print("| :--- | :--- | ---: | ---: | ---: | ---: | ---: | :--- |")
     with tempfile.TemporaryDirectory() as tmp:
         for name, images, cfg in runs:
             path = Path(tmp) / name.split()[0]
             write_recording(path, "ros2-mcap", frames_of, plan.camera, images)
-            frames, bare, full, result = _timed(path, cfg)
-            print(f"{name}: {frames} frames 640x480 (ROS 2 mcap), {result.paired} paired with "
-                  f"depth, {result.tracked_frames} tracked")  # fmt: skip
-            print(f"  baseline rosbags read+decode: {frames / bare:8.1f} frames/s")
-            print(f"  tsreg extract (tracking on):  {frames / full:8.1f} frames/s")
-            print(f"  ratio extract / bare decode time: {full / bare:.2f}x (aim >= 60 frames/s)")
+            with single_core() as threads, window() as load:
+                frames, bare, full, result = _timed(path, cfg)
+            rate = frames / full
+            print(f"| {name}, 640 x 480, ROS 2 mcap | {threads} | {frames} | "
+                  f"{result.tracked_frames} | {frames / bare:.1f} | {rate:.1f} | "
+                  f"{full / bare:.2f} | {verdict(rate >= AIM, load[0])} |", flush=True)  # fmt: skip
 
 
 if __name__ == "__main__":

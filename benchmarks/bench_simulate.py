@@ -2,13 +2,23 @@
 
 Baseline, measured in the same run: the same playback stepped at a fixed 1 kHz (kinematic
 samples every millisecond and the rope updated at every one of them, as a fixed-step simulator
-would do). Prints both against real time and their ratio.
+would do). Prints both against real time and their ratio. Both run on one core with one BLAS
+thread (benchmarks/results.py ``single_core``).
 """
 
+import os
+import sys
 import time
+from pathlib import Path
+
+os.environ["OMP_NUM_THREADS"] = "1"
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from benchmarks.results import single_core, verdict, window
 from tsreg_cli.fanuc import parse_ls, write_ls
 from tsreg_cli.models.cell import Cell
 from tsreg_cli.models.nodes import KeyFrame, NodeSet
@@ -117,19 +127,23 @@ def main() -> None:
     def fixed_step() -> PlaybackReport:
         return play_back(programs, cell, rope, goal, dt=0.001, lazy=False).report
 
-    report = ours()
-    assert report.verdict == "pass", report.violations
-    sim, wall = best_rate(ours, 5)
-    sim_b, wall_b = best_rate(fixed_step, 2)
-    print(f"scene: {NODES}-node rope, two arms, {len(warp.steps)} steps, {sim:.1f} s of motion")
-    print(f"tsreg simulate      : {sim / wall:8.1f} x real time ({wall * 1000:.0f} ms wall)")
-    print(f"fixed-step 1 kHz    : {sim_b / wall_b:8.1f} x real time ({wall_b * 1000:.0f} ms wall)")
-    print(f"ratio vs fixed-step : {(sim / wall) / (sim_b / wall_b):8.1f} x")
+    with single_core() as threads, window() as load:
+        report = ours()
+        assert report.verdict == "pass", report.violations
+        sim, wall = best_rate(ours, 5)
+        sim_b, wall_b = best_rate(fixed_step, 2)
     print(
-        f"playback: {report.verdict}, stretch {report.max_stretch:.2%}, final shape "
-        f"{report.final_mean_distance * 1000:.1f} mm from the target"
+        f"Playback speed (`benchmarks/bench_simulate.py`): a {NODES}-node rope, two arms, "
+        f"{len(warp.steps)} steps, {sim:.1f} s of motion; {threads}. Playback "
+        f"{report.verdict}, stretch {report.max_stretch:.2%}, final shape "
+        f"{report.final_mean_distance * 1000:.1f} mm from the target.\n"
     )
-    print(f"aim >= 50x real time: {'met' if sim / wall >= 50 else 'NOT met'}")
+    print("| playback | speed (x real time) | wall, best (ms) |")
+    print("| :--- | ---: | ---: |")
+    print(f"| tsreg simulate | {sim / wall:.1f} | {wall * 1000:.0f} |")
+    print(f"| fixed step, 1 kHz (the baseline) | {sim_b / wall_b:.1f} | {wall_b * 1000:.0f} |")
+    print(f"\nRatio against the fixed step: {(sim / wall) / (sim_b / wall_b):.1f}x. Aim >= 50x "
+          f"real time: {verdict(sim / wall >= 50, load[0])}.")  # fmt: skip
 
 
 if __name__ == "__main__":

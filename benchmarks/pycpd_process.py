@@ -28,7 +28,8 @@ def angles(points: np.ndarray) -> np.ndarray:
 
 def fractions(points: np.ndarray) -> np.ndarray:
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
-    return s / s[-1]
+    out: np.ndarray = s / s[-1]
+    return out
 
 
 def tangent_points(points: np.ndarray, a: np.ndarray, span: int) -> np.ndarray:
