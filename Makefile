@@ -14,7 +14,8 @@ OUT ?= out
 help:
 	@echo "make demo        - set up and run the rope straightening on the shipped sample data"
 	@echo "make test        - set up and run lint, type checks and the whole test suite"
-	@echo "make experiments - the paper's experiments, both spaces (straighten, knot, unfold, fold)"
+	@echo "make experiments - the paper's experiments, both spaces (straighten, knot, unfold, fold),"
+	@echo "                   written to docs/results/experiments.md and fold.md"
 	@echo "make bench       - benchmarks (ratios against baselines measured in the same run),"
 	@echo "                   written to docs/results/benchmarks.md"
 

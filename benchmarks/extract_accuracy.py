@@ -132,13 +132,38 @@ def scene_line(r: Row) -> str:
             f"| {_states(r.max_mm, '.1f')} | {_states(r.length_pct, '+.2f')} |")  # fmt: skip
 
 
+SINGLE_FRAMES = {"three", "knot-2", "knot-4"}  # crossings the ordering cannot link (see page)
+
+
+def scene_class(r: Row) -> str:
+    """The row group of the class table: the variation's group, split where one group holds
+    recordings that behave apart (single frames of close crossings, one camera against two,
+    the closed-loop knot's states)."""
+    if r.group == "crossing":
+        return (
+            "crossing, single frames: three crossings within 2 cm, tight knots (strands touching)"
+            if r.name in SINGLE_FRAMES
+            else "crossing: loops, a knot training from a crossed state"
+        )
+    if r.group == "cameras":
+        one = r.name == "occluded-one"
+        return "one camera, a rope end under a gripper" if one else "two cameras, fused: the same"
+    if r.group == "shipped":
+        if r.name.startswith("cloth_fold."):
+            return "shipped folding scenes, other seeds"
+        if r.name == "rope_knot.test_loop":
+            return "the closed-loop knot's states (test_loop), other seeds"
+        return "shipped straightening, knotting and unfolding scenes, other seeds"
+    return r.group
+
+
 def class_table(rows: list[Row]) -> list[str]:
     out = ["| class | recordings x seeds | states (n) | mean node error (mm): mean / worst | "
            "max node error (mm): median / worst | length error (%): mean abs / worst | "
            f"states within {WITHIN_MM:g} mm and {WITHIN_PCT:g} % |",
            "| :--- | ---: | ---: | :--- | :--- | :--- | ---: |"]  # fmt: skip
-    for group in dict.fromkeys(r.group for r in rows):
-        mine = [r for r in rows if r.group == group]
+    for group in dict.fromkeys(scene_class(r) for r in rows):
+        mine = [r for r in rows if scene_class(r) == group]
         recordings, seeds = len({r.name for r in mine}), len({r.seed for r in mine})
         mean = np.concatenate([r.mean_mm for r in mine])
         peak = np.concatenate([r.max_mm for r in mine])
