@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from benchmarks import results
-from benchmarks.results import GENERATED, Page, Reading, Window, verdict
+from benchmarks.results import GENERATED, RESULTS, Page, Reading, Window, verdict
 from tsreg_cli.cpd.em import available_cores
 
 
@@ -99,3 +99,19 @@ def test_the_commit_is_marked_dirty_when_a_tracked_file_changed(tmp_path: Path) 
     assert results.commit(tmp_path) == head
     (tmp_path / "f").write_text("b")
     assert results.commit(tmp_path) == head + "+dirty"
+
+
+WRITERS = {
+    "experiments.md": {"make experiments"},
+    "fold.md": {"make fold", "make experiments"},
+    "extraction.md": {"python benchmarks/extract_accuracy.py"},
+    "benchmarks.md": {"make bench"},  # the whole set: not a --only part of it
+}
+
+
+@pytest.mark.parametrize("name", sorted(WRITERS))
+def test_every_committed_page_was_written_whole_by_its_command(name: str) -> None:
+    lines = (RESULTS / name).read_text(encoding="utf-8").splitlines()
+    written = re.fullmatch(GENERATED.format(command="(.+)"), lines[0])
+    assert written is not None and written.group(1) in WRITERS[name]
+    assert any(re.fullmatch(r"\| commit \| `[0-9a-f]{40}(\+dirty)?` \|", line) for line in lines)
