@@ -60,8 +60,9 @@ builtin-demo: setup
 	$(TSREG) demo --out $(OUT)/builtin-demo
 
 lint: setup
-	$(VENV)/bin/ruff check tsreg_cli tests benchmarks
-	$(VENV)/bin/ruff format --check tsreg_cli tests benchmarks
+	$(PY) tools/conflict_markers.py
+	$(VENV)/bin/ruff check tsreg_cli tests benchmarks tools
+	$(VENV)/bin/ruff format --check tsreg_cli tests benchmarks tools
 
 typecheck: setup
 	$(VENV)/bin/mypy
