@@ -9,11 +9,11 @@ TSREG := $(VENV)/bin/tsreg
 STAMP := $(VENV)/.installed
 OUT ?= out
 
-.PHONY: help lock setup system-deps demo builtin-demo test lint typecheck unit bench schema sample clean
+.PHONY: help lock setup system-deps demo builtin-demo demo-figure test lint typecheck docs unit bench schema sample clean
 
 help:
 	@echo "make demo        - set up and run the rope straightening on the shipped sample data"
-	@echo "make test        - set up and run lint, type checks and the whole test suite"
+	@echo "make test        - set up and run lint, type checks, the docs build and the whole test suite"
 	@echo "make experiments - the paper's experiments, both spaces (straighten, knot, unfold, fold)"
 	@echo "make bench       - benchmarks (ratios against baselines measured in the same run)"
 
@@ -56,6 +56,12 @@ demo: setup
 	$(TSREG) report $(OUT)/demo --out $(OUT)/demo/REPORT.md
 	@echo "every intermediate file, the programs and the report are in $(OUT)/demo/"
 
+# docs/demo.png, the README's figure: the run figure `make demo`'s report links (its last image).
+demo-figure: demo
+	@figure=$$(sed -n 's/^!\[[^]]*\](\([^)]*\.png\))$$/\1/p' $(OUT)/demo/REPORT.md | tail -n 1); \
+	  test -n "$$figure" || { echo "$(OUT)/demo/REPORT.md links no figure" >&2; exit 1; }; \
+	  cp $(OUT)/demo/$$figure docs/demo.png && echo "docs/demo.png <- $(OUT)/demo/$$figure"
+
 builtin-demo: setup
 	$(TSREG) demo --out $(OUT)/builtin-demo
 
@@ -70,7 +76,13 @@ typecheck: setup
 unit: setup
 	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 $(VENV)/bin/pytest -n 2 -q
 
-test: lint typecheck unit
+# The documentation site (mkdocs.yml, docs/), built where nothing is tracked; --strict fails on
+# a broken link or anchor, or a page missing from the nav (not with --quiet: it drops the warnings
+# strict counts).
+docs: setup
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict -d $(abspath $(OUT))/site
+
+test: lint typecheck docs unit
 
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 $(PY) $$b || exit 1; done

@@ -1,5 +1,5 @@
-"""Bad recordings and bad extract configs: one line naming the file and what was expected, the
-README's exit code (1 for a recording, 2 for a config), no traceback, nothing written."""
+"""Bad recordings and bad extract configs: one line naming the file and what was expected,
+the exit code docs/errors.md gives, no traceback, nothing written."""
 
 from collections.abc import Callable
 from pathlib import Path

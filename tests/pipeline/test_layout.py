@@ -1,4 +1,5 @@
-"""The run folder's layout as README.md and `pipeline/folder.py` draw it, against RunFolder."""
+"""The run folder's layout as docs/stages/run.md and `pipeline/folder.py` draw it, against
+RunFolder."""
 
 import re
 from pathlib import Path
@@ -6,10 +7,11 @@ from pathlib import Path
 from typer.testing import CliRunner
 
 import tsreg_cli.pipeline.folder
-from tests.pipeline.readme import indented_blocks, section
+from tests.pages import indented_blocks, page, section
 from tsreg_cli.cli import app
 from tsreg_cli.pipeline import SPACE_ORDER, RunFolder
 
+RUN_PAGE = section(page("stages/run.md"), "The run folder")
 FILE = re.compile(r"[\w<>.-]+\.(?:json|png|LS)\b")
 
 
@@ -46,15 +48,15 @@ def _layout_block(text: str) -> str:
     return blocks[0]
 
 
-def test_readme_draws_the_run_folder_of_runfolder() -> None:
-    block = _layout_block(section("`tsreg run`"))
+def test_the_docs_draw_the_run_folder_of_runfolder() -> None:
+    block = _layout_block(RUN_PAGE)
     assert drawn_files(block) == placeholder_layout()
 
 
-def test_folder_module_draws_the_same_layout_as_the_readme() -> None:
+def test_folder_module_draws_the_same_layout_as_the_docs() -> None:
     doc = tsreg_cli.pipeline.folder.__doc__
     assert doc is not None
-    assert _layout_block(doc) == _layout_block(section("`tsreg run`"))
+    assert _layout_block(doc) == _layout_block(RUN_PAGE)
 
 
 def test_several_steps_name_one_figure_per_step_and_one_step_one() -> None:

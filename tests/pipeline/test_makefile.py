@@ -10,7 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from tests.pipeline.readme import fenced_blocks, section
+from tests.pages import commands, page
 from tsreg_cli.fileio import MARKER, load_model
 from tsreg_cli.models.report import PlanManifest
 from tsreg_cli.models.run import RunSummary
@@ -75,13 +75,14 @@ def assert_progress_lines(stderr: str) -> None:
     ]
 
 
-def assert_readme_shows(stderr: str, out: Path) -> None:
-    """The README's example of `tsreg run`'s output is what it printed, durations aside."""
-    (block,) = [b for b in fenced_blocks(section("`tsreg run`")) if "[1/8]" in b]
+def assert_docs_show(stderr: str, out: Path) -> None:
+    """docs/stages/run.md's example of `tsreg run`'s output is what it printed, durations aside."""
+    (example,) = [c for c in commands(page("stages/run.md")) if "[1/8]" in "".join(c.output)]
+    assert example.words[1:] == ["run", TRAIN, TEST, "--out", "out/test_2"]
     printed = [re.sub(r"\d+\.\d s\b", "<t> s", line) for line in stderr.splitlines()]
     shown = [
         re.sub(r"\d+\.\d s\b", "<t> s", line).replace("out/test_2", str(out))
-        for line in block.splitlines()
+        for line in example.output
     ]
     cut = shown.index("...")
     assert shown[:cut] == printed[:cut]
@@ -97,4 +98,4 @@ def test_make_builds_the_run_folder_tsreg_run_writes(tmp_path: Path) -> None:
     _, mismatch, errors = filecmp.cmpfiles(made, ran, names, shallow=False)
     assert mismatch == [] and errors == []
     assert_progress_lines(stderr)
-    assert_readme_shows(stderr, ran)
+    assert_docs_show(stderr, ran)

@@ -1,16 +1,17 @@
-"""The README's `tsreg batch` section: its manifest validates and means what its comments say,
-and its commands run it (with the stand-in pair task: tests/pipeline runs the real one)."""
+"""docs/batch-export.md's `tsreg batch` section: its manifest validates and means what its
+comments say, and its commands run it, as written but for the cluster's address (with the
+stand-in pair task: tests/pipeline runs the real one). tests/test_examples.py leaves these
+command lines to this test."""
 
 import csv
 import io
-import shlex
 from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
 
 from tests.batch.tasks import existing_recordings_pair
-from tests.pipeline.readme import fenced_blocks, indented_blocks, section
+from tests.pages import commands, fenced_blocks, page, section
 from tsreg_cli.batch import jobs
 from tsreg_cli.cli import app
 from tsreg_cli.fileio import load_model
@@ -20,20 +21,21 @@ from tsreg_cli.models.extract_config import ExtractConfig
 from tsreg_cli.models.registration import RegistrationParams
 
 SAMPLE = Path(__file__).resolve().parents[2] / "sample_data"
-TEXT = section("Many pairs")
+TEXT = section(page("batch-export.md"), "Many pairs")
 
 
-def readme_manifest(folder: Path) -> Path:
-    """The README's manifest as ``experiments.yaml`` in a folder that has ``sample_data/``."""
+def docs_manifest(folder: Path) -> Path:
+    """The page's manifest as ``experiments.yaml`` in a folder that has ``sample_data/``."""
     (block,) = fenced_blocks(TEXT, "yaml")
+    assert 'title="experiments.yaml"' in TEXT
     (folder / "sample_data").symlink_to(SAMPLE, target_is_directory=True)
     path = folder / "experiments.yaml"
     path.write_text(block, encoding="utf-8")
     return path
 
 
-def test_readme_manifest_validates_and_means_what_its_comments_say(tmp_path: Path) -> None:
-    path = readme_manifest(tmp_path)
+def test_the_manifest_validates_and_means_what_its_comments_say(tmp_path: Path) -> None:
+    path = docs_manifest(tmp_path)
     straighten, unfold, best, loop = jobs.pair_jobs(
         load_model(path, BatchManifest), path.parent, tmp_path / "out", load_model, str(path)
     )
@@ -52,21 +54,20 @@ def test_readme_manifest_validates_and_means_what_its_comments_say(tmp_path: Pat
     assert unfold.out == (tmp_path / "out" / "unfold-narrow").resolve()
 
 
-def readme_commands() -> list[list[str]]:
-    (block,) = [b for b in indented_blocks(TEXT) if b.startswith("tsreg batch")]
-    return [shlex.split(line, comments=True)[1:] for line in block.splitlines()]
+def docs_commands() -> list[list[str]]:
+    return [c.words[1:] for c in commands(TEXT) if c.words[1] == "batch" and c.exit == 0]
 
 
-def test_readme_commands_run_the_manifest(
+def test_the_commands_run_the_manifest(
     cluster: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    readme_manifest(tmp_path)
+    docs_manifest(tmp_path)
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(jobs, "run_pair_task", existing_recordings_pair)
-    commands = readme_commands()
-    assert len(commands) == 3 and commands[2][-2:] == ["--scheduler", "tcp://head-node:8786"]
-    commands[2][-1] = cluster  # the one thing a test cannot have: the README's cluster
-    for args in commands:
+    shown = docs_commands()
+    assert len(shown) == 3 and shown[2][-2:] == ["--scheduler", "tcp://head-node:8786"]
+    shown[2][-1] = cluster  # the one thing a test cannot have: the page's cluster
+    for args in shown:
         result = CliRunner().invoke(app, args)
         assert result.exit_code == 0, (args, result.stderr)
         rows = list(csv.DictReader(io.StringIO(Path("out/batch/batch.csv").read_text())))
