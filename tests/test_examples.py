@@ -16,7 +16,9 @@ Not run here:
   (experiments, bench) or rewrite tracked files (lock, schema, sample, demo-figure);
 - ``pip ...``: it installs into the environment (make setup installs the lock);
 - ``tsreg batch ...``: tests/batch/test_docs.py runs those lines on the page's manifest with
-  a stand-in for each pair's run (four real pairs take a minute; tests/pipeline runs one).
+  a stand-in for each pair's run (four real pairs take a minute; tests/pipeline runs one);
+- the pages of docs/results/: the measuring scripts write them, and what they ran is
+  `make experiments` and `make bench`.
 
 To keep the cost small, a `tsreg run` or `tsreg extract` of shipped recordings only (its
 output folder byte-identical for the same inputs) runs once per session; the other pages that
@@ -52,10 +54,12 @@ def runnable(item: Command | File) -> bool:
     return words[0] not in NOT_RUN and not any(words[: len(d)] == d for d in DELEGATED)
 
 
+MEASURED = "docs/results/"  # written by the measuring scripts (make experiments, make bench)
 PAGES = {
-    path.relative_to(ROOT).as_posix(): items
+    name: items
     for path in pages()
-    if (items := [i for i in examples(path.read_text(encoding="utf-8")) if runnable(i)])
+    if not (name := path.relative_to(ROOT).as_posix()).startswith(MEASURED)
+    and (items := [i for i in examples(path.read_text(encoding="utf-8")) if runnable(i)])
 }
 
 
