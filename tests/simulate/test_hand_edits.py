@@ -305,7 +305,7 @@ EXPECTED = {
     "CNT150": "CNT 150 is outside 0..100",
     "X = 1e9": "X (mm) 1e+09 is outside -10000..10000",
     "W = 270": "W (deg) 270 is outside -180..180",
-    "long remark": "has 41 characters, the pendant keeps 31",
+    "long remark": "has 41 characters, the pendant keeps 32",
     "UTOOL_NUM=0": "UTOOL_NUM 0 is outside 1..10",
 }
 

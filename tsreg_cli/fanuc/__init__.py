@@ -1,9 +1,11 @@
 """FANUC teach-pendant programs: the .LS program model, its writer and parser, CONFIG strings,
 and the frames (UFRAME, UTOOL) of each arm in the cell.
 
-``program`` is the model both sides share, ``writer`` renders it as .LS text, ``parser`` reads .LS
-text back (a program edited by hand is checked the same way), ``frames`` relates the cell's
-world to each robot's world, base and tool.
+``program`` is the model both sides share (``registers`` its R[] and PR[] instructions),
+``writer`` renders it as .LS text, ``parser`` reads .LS text back (a program edited by hand, or
+backed up from a controller in its own formatting, is checked the same way), with
+``statements`` reading one /MN line and ``ranges`` checking its numbers; ``frames`` relates the
+cell's world to each robot's world, base and tool.
 """
 
 from tsreg_cli.fanuc.config import parse_config

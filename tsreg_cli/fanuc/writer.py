@@ -1,16 +1,30 @@
-"""Program -> .LS text (the ASCII format the ASCII Program Loader and MakeTP read)."""
+"""Program -> .LS text (the ASCII format the ASCII Program Loader and MakeTP read).
+
+Register instructions are written as the controller writes them: a register's comment with it
+(``R[1:count]``), a negative constant in parentheses (``(-2)``), a fraction without its leading
+zero (``.5``).
+"""
 
 from functools import singledispatch
 
+import numpy as np
+
 from tsreg_cli.fanuc.program import (
+    MOTION_GROUP,
+    NO_GROUP,
     Abort,
+    Blank,
+    Call,
     CartesianPos,
+    End,
     FrameSelect,
+    If,
     Instruction,
     JointPos,
     Jump,
     Label,
     Motion,
+    Payload,
     Position,
     Program,
     Remark,
@@ -19,6 +33,17 @@ from tsreg_cli.fanuc.program import (
     UserAlarm,
     WaitInput,
     WaitTime,
+)
+from tsreg_cli.fanuc.registers import (
+    Condition,
+    Constant,
+    Operand,
+    PosOperand,
+    PosRegister,
+    Register,
+    SetPosition,
+    SetRegister,
+    Taught,
 )
 
 
@@ -31,10 +56,70 @@ def _pos_ref(program: Program, index: int) -> str:
     return f"P[{index}:{comment}]" if comment else f"P[{index}]"
 
 
+def _commented(head: str, comment: str) -> str:
+    """``R[1]`` or ``R[1:count]`` from ``R[1`` and the comment."""
+    return f"{head}:{comment}]" if comment else f"{head}]"
+
+
+def _pr(ref: PosRegister) -> str:
+    return _commented(f"PR[{ref.index}", ref.comment)
+
+
 def _motion_text(program: Program, ins: Motion) -> str:
     speed = f"{ins.speed:.0f}%" if ins.kind == "J" else f"{ins.speed:.0f}mm/sec"
     term = "FINE" if ins.term == "FINE" else f"CNT{ins.cnt}"
-    return f"{ins.kind} {_pos_ref(program, ins.pos)} {speed} {term}"
+    target = _pr(PosRegister(ins.pos, ins.comment)) if ins.register else _pos_ref(program, ins.pos)
+    options = [f" Offset,{_pr(ins.offset)}"] if ins.offset is not None else []
+    options += [f" Tool_Offset,{_pr(ins.tool_offset)}"] if ins.tool_offset is not None else []
+    return f"{ins.kind} {target} {speed} {term}{''.join(options)}"
+
+
+def number_text(value: float) -> str:
+    """A constant as the controller writes it: ``5``, ``.5``, ``12.25``, ``(-2)``."""
+    if value < 0:
+        return f"(-{number_text(-value)})"
+    text = np.format_float_positional(value, trim="-")
+    return text[1:] if text.startswith("0.") else text
+
+
+def _operand_text(op: Operand) -> str:
+    if isinstance(op, Constant):
+        return number_text(op.value)
+    if isinstance(op, Register):
+        return _commented(f"R[{op.index}", op.comment)
+    return _commented(f"PR[{op.register},{op.element}", op.comment)
+
+
+def _binary(op: str | None, right: str) -> str:
+    if op is None:
+        return ""
+    return f" {op} {right}" if op in ("DIV", "MOD") else f"{op}{right}"
+
+
+def _set_register_text(ins: SetRegister) -> str:
+    right = _operand_text(ins.right) if ins.right is not None else ""
+    return f"{_operand_text(ins.target)}={_operand_text(ins.left)}{_binary(ins.op, right)}"
+
+
+def _position_operand_text(program: Program, op: PosOperand | None) -> str:
+    if op is None:
+        return ""
+    return _pos_ref(program, op.index) if isinstance(op, Taught) else _pr(op)
+
+
+def _set_position_text(program: Program, ins: SetPosition) -> str:
+    right = _position_operand_text(program, ins.right)
+    left = _position_operand_text(program, ins.left)
+    return f"{_pr(ins.target)}={left}{_binary(ins.op, right)}"
+
+
+def _condition_text(condition: Condition) -> str:
+    return f"{_operand_text(condition.left)}{condition.op}{_operand_text(condition.right)}"
+
+
+def _if_text(ins: If) -> str:
+    conditions = f" {ins.join} ".join(_condition_text(c) for c in ins.conditions)
+    return f"IF {conditions},{_statement_text(ins.then)}"
 
 
 @singledispatch
@@ -94,10 +179,36 @@ def _remark(ins: Remark) -> str:
     return f"!{ins.text}"
 
 
+@_statement_text.register
+def _blank(ins: Blank) -> str:
+    return ""
+
+
+@_statement_text.register
+def _end(ins: End) -> str:
+    return "END"
+
+
+@_statement_text.register
+def _payload(ins: Payload) -> str:
+    return _commented(f"PAYLOAD[{ins.number}", ins.comment)
+
+
+@_statement_text.register
+def _call(ins: Call) -> str:
+    return f"CALL {ins.name}"
+
+
+_statement_text.register(If, _if_text)
+_statement_text.register(SetRegister, _set_register_text)
+
+
 def instruction_text(program: Program, ins: Instruction) -> str:
     """The text of one /MN line after its number, without the closing `` ;``."""
     if isinstance(ins, Motion):
         return _motion_text(program, ins)
+    if isinstance(ins, SetPosition):
+        return _set_position_text(program, ins)
     return _statement_text(ins)
 
 
@@ -130,8 +241,9 @@ def write_ls(program: Program) -> str:
         for n, ins in enumerate(program.instructions, start=1)
     ]
     stamp = f"DATE {program.date}  TIME {program.time}"
+    heading = f"{program.name}\t  {program.subtype}" if program.subtype else program.name
     lines = [
-        f"/PROG  {program.name}",
+        f"/PROG  {heading}",
         "/ATTR",
         "OWNER\t\t= MNEDITOR;",
         f'COMMENT\t\t= "{program.comment}";',
@@ -149,7 +261,7 @@ def write_ls(program: Program) -> str:
         "      BUSY_LAMP_OFF\t= 0,",
         "      ABORT_REQUEST\t= 0,",
         "      PAUSE_REQUEST\t= 0;",
-        "DEFAULT_GROUP\t= 1,*,*,*,*;",
+        f"DEFAULT_GROUP\t= {MOTION_GROUP if program.moves() else NO_GROUP};",
         "CONTROL_CODE\t= 00000000 00000000;",
         "/MN",
         *mn,
