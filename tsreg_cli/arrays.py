@@ -11,6 +11,7 @@ if TYPE_CHECKING:
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
 IntArray = NDArray[np.int64]
+StrArray = NDArray[np.str_]
 
 
 def nodes_array(state: "NodeSet") -> FloatArray:

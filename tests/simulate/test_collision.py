@@ -73,26 +73,34 @@ def test_gaps_are_surface_distances() -> None:
     assert table.distance[0] == pytest.approx(0.330 - 0.065)
 
 
-def _still(q: list[float], seconds: float) -> ArmSamples:
+def _still(q: list[float], seconds: float, program: str) -> ArmSamples:
     joints = np.array([q, q], dtype=float)
-    return ArmSamples(np.array([0.0, seconds]), np.zeros((2, 3)), joints, np.array([0, 5]))
+    programs = np.array([program, "GRIP"])  # the second sample: line 5 of a called program
+    return ArmSamples(
+        np.array([0.0, seconds]), np.zeros((2, 3)), joints, np.array([0, 5]), programs
+    )
 
 
 def test_two_arms_reaching_into_each_other_are_reported_for_both() -> None:
     # the left arm (base y = +0.42) and the right (y = -0.42) both swing to the middle
     samples: dict[Arm, ArmSamples] = {
-        "left": _still([-60.0, 40.0, 10.0, 0.0, -60.0, 0.0], 1.0),
-        "right": _still([60.0, 40.0, 10.0, 0.0, -60.0, 0.0], 1.0),
+        "left": _still([-60.0, 40.0, 10.0, 0.0, -60.0, 0.0], 1.0, "TSREG_L"),
+        "right": _still([60.0, 40.0, 10.0, 0.0, -60.0, 0.0], 1.0, "TSREG_R"),
     }
-    found = collisions(CELL, samples, {"left": "TSREG_L", "right": "TSREG_R"}, 0.02)
+    found = collisions(CELL, samples, 0.02)
     assert found.arms is not None and found.arms.distance < 0.0
-    hits = [v for v in found.violations if v.kind == "collision"]
-    assert {(v.arm, v.line) for v in hits} == {("left", 0), ("right", 0), ("left", 5), ("right", 5)}
-    apart: dict[Arm, ArmSamples] = {
-        "left": _still([40.0, 0.0, 0.0, 0.0, -90.0, 0.0], 1.0),
-        "right": _still([-40.0, 0.0, 0.0, 0.0, -90.0, 0.0], 1.0),
+    hits = {(v.arm, v.program, v.line) for v in found.violations if v.kind == "collision"}
+    assert hits == {
+        ("left", "TSREG_L", 0),
+        ("right", "TSREG_R", 0),
+        ("left", "GRIP", 5),
+        ("right", "GRIP", 5),
     }
-    clear = collisions(CELL, apart, {"left": "TSREG_L", "right": "TSREG_R"}, 0.02)
+    apart: dict[Arm, ArmSamples] = {
+        "left": _still([40.0, 0.0, 0.0, 0.0, -90.0, 0.0], 1.0, "TSREG_L"),
+        "right": _still([-40.0, 0.0, 0.0, 0.0, -90.0, 0.0], 1.0, "TSREG_R"),
+    }
+    clear = collisions(CELL, apart, 0.02)
     assert clear.arms is not None and clear.arms.distance > CELL.clearances.arms
     assert not clear.violations
 
@@ -101,8 +109,8 @@ def test_a_wrist_below_the_table_is_found_though_the_tcp_is_above() -> None:
     # upper arm leaning 100 deg forward, forearm 60 deg down, the gripper turned 60 deg up: the
     # wrist centre is 92 mm below the table top, the TCP 133 mm above it
     q = [0.0, 100.0, 40.0, 0.0, 120.0, 0.0]
-    samples: dict[Arm, ArmSamples] = {"right": _still(q, 0.5)}
-    found = collisions(CELL, samples, {"right": "TSREG_R"}, 0.02)
+    samples: dict[Arm, ArmSamples] = {"right": _still(q, 0.5, "TSREG_R")}
+    found = collisions(CELL, samples, 0.02)
     assert found.table is not None and found.table.distance < 0.0
     tcp = arm_capsules(np.array([q]), tool_matrix(CELL), GRIPPER).end[0, -1]
     assert tcp[2] > 0.0

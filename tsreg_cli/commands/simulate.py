@@ -34,13 +34,13 @@ def simulate(
     from tsreg_cli.plan.gate import describe
     from tsreg_cli.simulate.playback import play_back
 
-    manifest, programs = read_plan(plan_dir)
+    manifest, programs, called = read_plan(plan_dir)
     cell_model = load_model(cell, Cell) if cell is not None else Cell()
     check_cell(manifest, cell_model, plan_dir / MANIFEST)
     start = load_model(test, NodeSet)
     goal = plan_goal(manifest)
     with progress_bar("playing back", 1) as progress:
-        playback = play_back(programs, cell_model, start, goal, progress=progress)
+        playback = play_back(programs, cell_model, start, goal, called=called, progress=progress)
     report = playback.report
     if plot is not None:
         check_writable(plot)  # it may name a program read above: refused before --out is written

@@ -102,6 +102,8 @@ ViolationKind = Literal[
     "final_shape",
     "forced",
     "unmodelled",
+    "register",
+    "call",
 ]
 
 
@@ -123,6 +125,7 @@ class Grasp(TsregModel):
     line: int
     time_s: float
     node: int = Field(description="node taken (-1: none within the capture radius)")
+    program: str = Field("", description="the program the line is in ('': the arm's own)")
 
 
 class Clearance(TsregModel):

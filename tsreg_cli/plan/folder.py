@@ -1,4 +1,5 @@
-"""A plan folder as `tsreg plan` writes it: ``manifest.json`` and the .LS programs it names."""
+"""A plan folder as `tsreg plan` writes it: ``manifest.json`` and the .LS programs it names, with
+the programs those CALL (``NAME.LS`` beside them, read the same way)."""
 
 from pathlib import Path
 from typing import NamedTuple
@@ -21,16 +22,23 @@ MAX_PROGRAM_BYTES = MAX_INPUT_BYTES
 
 
 class PlanFolder(NamedTuple):
-    """The manifest and each arm's program parsed from its .LS file."""
+    """The manifest, each arm's program parsed from its .LS file, and every program they CALL
+    (by name, the arms' own among them when called)."""
 
     manifest: PlanManifest
     programs: dict[Arm, Program]
+    called: dict[str, Program]
 
 
 def read_program(path: Path) -> Program:
     """Parse the .LS file ``path``; an :class:`InputFileError` names the file and the line.
 
     The file becomes an input of the running command: no output may overwrite it."""
+    return _read(path)[0]
+
+
+def _read(path: Path) -> tuple[Program, list[int]]:
+    """The program of ``path`` and the file line of each of its instructions."""
     protect(path)
     data = read_bounded(
         path, limit=MAX_PROGRAM_BYTES, expected="a .LS file", what="a .LS program", pipes=False
@@ -44,9 +52,45 @@ def read_program(path: Path) -> Program:
             "(a .LS program is ASCII text)"
         ) from None
     try:
-        return parse_ls(text)[0]
+        return parse_ls(text)
     except LsSyntaxError as exc:
         raise InputFileError(f"{path}: {exc}") from None
+
+
+def program_file(folder: Path, name: str) -> Path | None:
+    """``NAME.LS`` in ``folder`` (the extension in any case), None when there is none."""
+    exact = folder / f"{name}.LS"
+    if exact.is_file():
+        return exact
+    wanted = f"{name}.LS"
+    return next((p for p in sorted(folder.iterdir()) if p.name.upper() == wanted), None)
+
+
+def read_called(folder: Path, roots: dict[Path, tuple[Program, list[int]]]) -> dict[str, Program]:
+    """Every program the ``roots`` (file -> its program and lines) CALL, directly or through
+    others, read from ``folder``; a CALL of a program without its file is refused at its line."""
+    loaded = {program.name: program for program, _ in roots.values()}
+    pending = list(roots.items())
+    while pending:
+        path, (program, lines) = pending.pop()
+        for k, name in program.calls():
+            if name in loaded:
+                continue
+            found = program_file(folder, name)
+            if found is None:
+                raise InputFileError(
+                    f"{path}: line {lines[k]}: CALL {name}: expected the program in "
+                    f"{folder / (name + '.LS')}, there is no such file"
+                )
+            called = _read(found)
+            if called[0].name != name:
+                raise InputFileError(
+                    f"{found}: /PROG {called[0].name}, but {path} line {lines[k]} calls it "
+                    f"as {name}"
+                )
+            loaded[name] = called[0]
+            pending.append((found, called))
+    return loaded
 
 
 def read_plan(folder: Path) -> PlanFolder:
@@ -55,15 +99,18 @@ def read_plan(folder: Path) -> PlanFolder:
     path = folder / MANIFEST
     manifest = load_model(path, PlanManifest)
     programs: dict[Arm, Program] = {}
+    roots: dict[Path, tuple[Program, list[int]]] = {}
     for k, entry in enumerate(manifest.programs):
-        program = read_program(folder / entry.file)
+        read = _read(folder / entry.file)
+        program = read[0]
         if program.name != entry.program:
             raise InputFileError(
                 f"{path}: programs[{k}].program is {entry.program} but {entry.file} is "
                 f"/PROG {program.name}"
             )
         programs[entry.arm] = program
-    return PlanFolder(manifest, programs)
+        roots[folder / entry.file] = read
+    return PlanFolder(manifest, programs, read_called(folder, roots))
 
 
 def plan_goal(manifest: PlanManifest) -> Goal:

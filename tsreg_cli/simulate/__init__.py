@@ -1,7 +1,8 @@
 """Stage 6, `tsreg simulate`: FANUC programs played back against the object, and the verdict.
 
 ``interpreter`` runs both programs as the two controllers would (motions, I/O, frames, timeouts,
-the hand-shake between them), one instruction at a time; ``motion`` samples every motion and
+the hand-shake between them, registers, IF, CALL), one instruction at a time, with
+``registers`` doing the R[] and PR[] arithmetic; ``motion`` samples every motion and
 checks reach, joint limits and speeds, the table and the workspace box, the wrist's twist and
 blended corners; ``collision`` the two arms' links, wrists and grippers against each other and
 the table; ``rope`` is the quasi-static rope or cloth edge, ``scene`` that object taken, moved

@@ -13,7 +13,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from tsreg_cli.arrays import BoolArray, FloatArray, IntArray
+from tsreg_cli.arrays import BoolArray, FloatArray, IntArray, StrArray
 from tsreg_cli.fanuc.frames import base_in_world, tool_matrix
 from tsreg_cli.kinematics.links import Capsules, Gripper, arm_capsules
 from tsreg_cli.models.cell import Arm, Cell
@@ -56,23 +56,25 @@ def segment_distance(p0: FloatArray, p1: FloatArray, q0: FloatArray, q1: FloatAr
 
 
 class Envelope(NamedTuple):
-    """One arm on the common time grid: its capsules in world and its /MN line at each time."""
+    """One arm on the common time grid: its capsules in world and its /MN line at each time, with
+    the program the line is in."""
 
     capsules: Capsules
     lines: IntArray
+    programs: StrArray
 
 
-def _on_grid(samples: ArmSamples, times: FloatArray) -> tuple[FloatArray, IntArray]:
+def _on_grid(samples: ArmSamples, times: FloatArray) -> tuple[FloatArray, IntArray, StrArray]:
     joints = np.column_stack(
         [np.interp(times, samples.times, samples.joints[:, k]) for k in range(6)]
     )
-    index = np.searchsorted(samples.times, times, side="right") - 1
-    return joints, samples.lines[np.clip(index, 0, len(samples.lines) - 1)]
+    index = np.clip(np.searchsorted(samples.times, times, side="right") - 1, 0, None)
+    return joints, samples.lines[index], samples.programs[index]
 
 
 def envelope(cell: Cell, arm: Arm, samples: ArmSamples, times: FloatArray) -> Envelope:
     """``arm``'s capsules (in world) at ``times`` (m,) seconds."""
-    joints, lines = _on_grid(samples, times)
+    joints, lines, programs = _on_grid(samples, times)
     shape = cell.tool_shape
     gripper = Gripper(shape.body_radius, shape.finger_length, shape.finger_radius)
     local = arm_capsules(joints, tool_matrix(cell), gripper)
@@ -83,7 +85,7 @@ def envelope(cell: Cell, arm: Arm, samples: ArmSamples, times: FloatArray) -> En
         return out
 
     world = Capsules(moved(local.start), moved(local.end), local.radius, local.names)
-    return Envelope(world, lines)
+    return Envelope(world, lines, programs)
 
 
 class Gaps(NamedTuple):
@@ -119,13 +121,14 @@ def _mm(distance: float) -> str:
     return f"{distance * 1000:.0f} mm"
 
 
-def _first_per_line(lines: IntArray, below: BoolArray) -> list[int]:
+def _first_per_line(env: Envelope, below: BoolArray) -> list[int]:
     """The first sample below the clearance on each /MN line, in time order."""
-    seen: set[int] = set()
+    seen: set[tuple[str, int]] = set()
     out = []
     for i in np.flatnonzero(below).tolist():
-        if int(lines[i]) not in seen:
-            seen.add(int(lines[i]))
+        site = (str(env.programs[i]), int(env.lines[i]))
+        if site not in seen:
+            seen.add(site)
             out.append(i)
     return out
 
@@ -138,9 +141,8 @@ class Check(NamedTuple):
 
 
 class Too(NamedTuple):
-    """What a check reports of one arm: its program, the kind of violation, a message per sample."""
+    """What a check reports of one arm: the kind of violation, a message per sample."""
 
-    program: str
     kind: ViolationKind
     message: Callable[[int], str]
 
@@ -152,19 +154,17 @@ def _too_close(
     return [
         Violation(
             arm=arm,
-            program=too.program,
+            program=str(env.programs[k]),
             line=int(env.lines[k]),
             time_s=float(times[k]),
             kind=too.kind,
             message=too.message(k),
         )
-        for k in _first_per_line(env.lines, below)
+        for k in _first_per_line(env, below)
     ]
 
 
-def check_arms(
-    cell: Cell, envelopes: dict[Arm, Envelope], programs: dict[Arm, str], times: FloatArray
-) -> Check:
+def check_arms(cell: Cell, envelopes: dict[Arm, Envelope], times: FloatArray) -> Check:
     """The two arms against each other: the smallest gap and every line that comes closer than
     the cell's clearance (reported for both arms, each at its own line)."""
     if len(envelopes) < 2:
@@ -189,14 +189,12 @@ def check_arms(
     found = [
         v
         for arm, env in envelopes.items()
-        for v in _too_close(arm, env, below, times, Too(programs[arm], "collision", message))
+        for v in _too_close(arm, env, below, times, Too("collision", message))
     ]
     return Check(smallest, found)
 
 
-def check_table(
-    cell: Cell, envelopes: dict[Arm, Envelope], programs: dict[Arm, str], times: FloatArray
-) -> Check:
+def check_table(cell: Cell, envelopes: dict[Arm, Envelope], times: FloatArray) -> Check:
     """Each arm's links, wrist and gripper body against the table top."""
     limit, table_z = cell.clearances.table, cell.workspace.table_z
     smallest: Clearance | None = None
@@ -215,7 +213,7 @@ def check_table(
             height = _mm(float(gaps.distance[k]))
             return f"{names[k]} {height} above the table top, the cell's clearance is {_mm(limit)}"
 
-        too = Too(programs[arm], "link_table", message)
+        too = Too("link_table", message)
         found += _too_close(arm, env, gaps.distance < limit, times, too)
     return Check(smallest, found)
 
@@ -228,15 +226,13 @@ class Collisions(NamedTuple):
     violations: list[Violation]
 
 
-def collisions(
-    cell: Cell, samples: dict[Arm, ArmSamples], programs: dict[Arm, str], dt: float
-) -> Collisions:
+def collisions(cell: Cell, samples: dict[Arm, ArmSamples], dt: float) -> Collisions:
     """Check both arms every ``dt`` seconds from 0 until the last sample of either."""
     if not samples:
         return Collisions(None, None, [])
     end = max(float(s.times[-1]) for s in samples.values())
     times = np.arange(0.0, end + dt, dt)
     envelopes = {arm: envelope(cell, arm, s, times) for arm, s in samples.items()}
-    arms = check_arms(cell, envelopes, programs, times)
-    table = check_table(cell, envelopes, programs, times)
+    arms = check_arms(cell, envelopes, times)
+    table = check_table(cell, envelopes, times)
     return Collisions(arms.smallest, table.smallest, arms.violations + table.violations)

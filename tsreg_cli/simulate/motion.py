@@ -8,7 +8,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.spatial.transform import Rotation, Slerp
 
-from tsreg_cli.arrays import FloatArray, IntArray
+from tsreg_cli.arrays import FloatArray, IntArray, StrArray
 from tsreg_cli.fanuc.frames import base_to_world, tool_matrix, world_to_base
 from tsreg_cli.kinematics.lrmate import LIMITS_DEG, MAX_SPEED_DEG_S, to_fanuc
 from tsreg_cli.kinematics.poses import wrap_deg
@@ -19,12 +19,14 @@ from tsreg_cli.simulate.interpreter import ArmTrace, Segment
 
 
 class ArmSamples(NamedTuple):
-    """One arm sampled in time: times (m,) s, TCP (m, 3) world m, joints (m, 6) deg, lines (m,)."""
+    """One arm sampled in time: times (m,) s, TCP (m, 3) world m, joints (m, 6) deg, and the
+    /MN line (m,) of the motion at each sample with the program (m,) that line is in."""
 
     times: FloatArray
     tcp: FloatArray
     joints: FloatArray
     lines: IntArray
+    programs: StrArray
 
 
 def smooth_step(u: FloatArray) -> FloatArray:
@@ -249,27 +251,33 @@ def sample_segment(seg: Segment, at: Mount, dt: float) -> SegmentSamples:
         _twist(seg, ts, turn, at.twist_limit),
     )
     found += [f for f in checks if f is not None]
-    return SegmentSamples(ArmSamples(ts, tcp, q, np.full(len(ts), seg.line)), found, turn)
+    lines, programs = np.full(len(ts), seg.line), np.full(len(ts), seg.program)
+    return SegmentSamples(ArmSamples(ts, tcp, q, lines, programs), found, turn)
 
 
 def _home(trace: ArmTrace, at: Mount) -> ArmSamples:
     """The sample at time 0: the arm at HOME, line 0."""
     tcp = base_to_world(at.arm_cell, forward(trace.home[None], at.tool))[0, :3, 3]
-    return ArmSamples(np.array([0.0]), tcp[None], trace.home[None], np.array([0]))
+    where = np.array([trace.program])
+    return ArmSamples(np.array([0.0]), tcp[None], trace.home[None], np.array([0]), where)
 
 
-def _first_of_each(trace: ArmTrace, found: list[tuple[int, Finding]]) -> list[Violation]:
+Site = tuple[str, int]
+"""A program and a /MN line of it."""
+
+
+def _first_of_each(trace: ArmTrace, found: list[tuple[Site, Finding]]) -> list[Violation]:
     """The first finding of each kind on each /MN line, as violations."""
-    seen: set[tuple[int, str]] = set()
+    seen: set[tuple[Site, str]] = set()
     out: list[Violation] = []
-    for line, f in found:
-        if (line, f.kind) in seen:
+    for (program, line), f in found:
+        if ((program, line), f.kind) in seen:
             continue
-        seen.add((line, f.kind))
+        seen.add(((program, line), f.kind))
         out.append(
             Violation(
                 arm=trace.arm,
-                program=trace.program,
+                program=program,
                 line=line,
                 time_s=f.time,
                 kind=f.kind,
@@ -291,20 +299,22 @@ def sample_arm(trace: ArmTrace, cell: Cell, dt: float) -> Sampled:
     """Sample every motion of ``trace`` every ``dt`` seconds and check what the arm must obey."""
     at = mount(cell, trace.arm)
     pieces = [_home(trace, at)]
-    found: list[tuple[int, Finding]] = []
+    found: list[tuple[Site, Finding]] = []
     turns = [0.0]
-    for k, seg in enumerate(trace.segments):
+    segments = [s._replace(program=s.program or trace.program) for s in trace.segments]
+    for k, seg in enumerate(segments):
         piece = sample_segment(seg, at, dt)
         pieces.append(piece.samples)
         turns.append(abs(piece.turn))
-        found += [(seg.line, f) for f in piece.findings]
-        following = trace.segments[k + 1] if k + 1 < len(trace.segments) else None
+        found += [((seg.program, seg.line), f) for f in piece.findings]
+        following = segments[k + 1] if k + 1 < len(segments) else None
         blend = blend_finding(seg, following) if following is not None else None
-        found += [(seg.line, blend)] if blend is not None else []
+        found += [((seg.program, seg.line), blend)] if blend is not None else []
     samples = ArmSamples(
         np.concatenate([p.times for p in pieces]),
         np.vstack([p.tcp for p in pieces]),
         np.vstack([p.joints for p in pieces]),
         np.concatenate([p.lines for p in pieces]),
+        np.concatenate([p.programs for p in pieces]),
     )
     return Sampled(samples, _first_of_each(trace, found), max(turns))

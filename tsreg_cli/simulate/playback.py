@@ -7,7 +7,8 @@ checks every motion (:mod:`.motion`), then walks the samples in time with the ob
 the hand-shake safeguards the nominal run never exercises (:mod:`.safeguards`).
 """
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from types import MappingProxyType
 from typing import NamedTuple
 
 import numpy as np
@@ -106,12 +107,13 @@ def _grip(
         opened = open_gripper(model, scene, arm, tcp, t) if arm in scene.holding else scene
         return opened, None, None
     scene, node, distance = close_gripper(model, scene, arm, tcp[arm])
-    grasp = Grasp(arm=arm, line=event.line, time_s=t, node=node)
+    where = event.program or program
+    grasp = Grasp(arm=arm, line=event.line, time_s=t, node=node, program=where)
     if node >= 0:
         return scene, grasp, None
     message = f"gripper closed {distance * 1000:.0f} mm from the nearest node"
     missed = Violation(
-        arm=arm, program=program, line=event.line, time_s=t, kind="grasp_missed", message=message
+        arm=arm, program=where, line=event.line, time_s=t, kind="grasp_missed", message=message
     )
     return scene, grasp, missed
 
@@ -253,6 +255,7 @@ def play_back(
     start: NodeSet,
     goal: Goal,
     *,
+    called: Mapping[str, Program] = MappingProxyType({}),
     dt: float = 0.02,
     lazy: bool = True,
     progress: Callable[[int, int], None] = lambda done, total: None,
@@ -261,6 +264,7 @@ def play_back(
     the grasps each step needs, stretch and the final shape against ``goal``.
 
     The one route from programs to a :class:`PlaybackReport` and its verdict.
+    called : the programs a CALL may run, by name (every motion of theirs is checked as well).
     dt : seconds between kinematic samples.
     lazy : step the object only once the grippers have moved a fraction of a segment (or are
         about to act); False steps it at every sample, as a fixed-step simulator would (the
@@ -270,10 +274,9 @@ def play_back(
     _check_goal(start, goal)
     if not programs:
         raise SimulateError("the plan has no programs to play back")
-    traces = run_programs(programs, cell)
+    traces = run_programs(programs, cell, called)
     motions = _sample(traces, cell, dt)
-    names = {arm: trace.program for arm, trace in traces.items()}
-    clearances = collisions(cell, motions.samples, names, dt)
+    clearances = collisions(cell, motions.samples, dt)
     model = object_model(start, cell, lazy=lazy, target=goal.targets[-1])
     scene = start_scene(start, _tcp_at_start(motions.samples))
     walked = walk(model, scene, motions.samples, traces, dt=dt, progress=progress)
@@ -288,7 +291,7 @@ def play_back(
         *beyond,
         *shape_finding(report, cell, goal, traces),
         *unmodelled_finding(goal, model, traces),
-        *stale_start_findings(programs, cell),
-        *abort_findings(programs, cell),
+        *stale_start_findings(programs, cell, called),
+        *abort_findings(programs, cell, called),
     ]
     return Playback(judged(report, violations), walked.frames, motions.samples)

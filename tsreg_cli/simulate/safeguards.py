@@ -8,7 +8,14 @@ was edited away still passes it. Two checks make those edits fail:
   arm must not move (its start check waits for the partner's input to be OFF and aborts);
 - every ABORT of a program that raises its hand-shake output comes after that output is reset
   in its branch, so an aborting arm never leaves the partner an ON that releases it alone.
+
+Both look at the programs the arm's program CALLs as well: a start check or an ABORT moved into a
+called program is checked there (an ABORT of a called program needs the reset in that program,
+since it may run while the output is ON).
 """
+
+from collections.abc import Mapping
+from types import MappingProxyType
 
 from tsreg_cli.fanuc.program import Abort, JointPos, Label, Program, SetOutput, WaitInput
 from tsreg_cli.models.cell import Arm, Cell
@@ -20,9 +27,25 @@ def _partner(arm: Arm) -> Arm:
     return "right" if arm == "left" else "left"
 
 
-def _synchronises(program: Program, in_di: int) -> bool:
+NONE_CALLED: Mapping[str, Program] = MappingProxyType({})
+
+
+def reached(program: Program, called: Mapping[str, Program]) -> list[Program]:
+    """``program`` and every program of ``called`` its CALLs reach, directly or not, once each."""
+    found = {program.name: program}
+    pending = [program]
+    while pending:
+        for _, name in pending.pop().calls():
+            if name in called and name not in found:
+                found[name] = called[name]
+                pending.append(called[name])
+    return list(found.values())
+
+
+def _synchronises(programs: list[Program], in_di: int) -> bool:
     return any(
         isinstance(ins, WaitInput) and ins.port == "DI" and ins.index == in_di
+        for program in programs
         for ins in program.instructions
     )
 
@@ -36,20 +59,25 @@ def stale_partner(arm: Arm, cell: Cell) -> Program:
     return Program(partner.program, "stale partner", (raised, Abort()), (home,))
 
 
-def stale_start_findings(programs: dict[Arm, Program], cell: Cell) -> list[Violation]:
+def stale_start_findings(
+    programs: dict[Arm, Program],
+    cell: Cell,
+    called: Mapping[str, Program] = NONE_CALLED,
+) -> list[Violation]:
     """A violation at the first motion of each synchronising program that moves while its
-    partner's output is stale."""
+    partner's output is stale (``called``: the programs its CALLs run)."""
     found = []
     for arm, program in programs.items():
-        if not _synchronises(program, cell.arm(arm).handshake.in_di):
+        if not _synchronises(reached(program, called), cell.arm(arm).handshake.in_di):
             continue
-        trace = run_programs({arm: program, _partner(arm): stale_partner(arm, cell)}, cell)[arm]
+        partnered = {arm: program, _partner(arm): stale_partner(arm, cell)}
+        trace = run_programs(partnered, cell, called)[arm]
         if trace.segments:
             first = trace.segments[0]
             found.append(
                 Violation(
                     arm=arm,
-                    program=program.name,
+                    program=first.program or program.name,
                     line=first.line,
                     time_s=first.t0,
                     kind="io",
@@ -63,26 +91,39 @@ def stale_start_findings(programs: dict[Arm, Program], cell: Cell) -> list[Viola
     return found
 
 
-def abort_findings(programs: dict[Arm, Program], cell: Cell) -> list[Violation]:
+def _unreset_aborts(program: Program, out: int, *, main: bool) -> list[int]:
+    """The lines of ``program``'s ABORTs reached, since their branch's label, without DO[out]
+    reset; in a called program, also those before its first reset."""
+    lines = []
+    reset = main  # before the first label the main program has set the output OFF at its start
+    for k, ins in enumerate(program.instructions):
+        if isinstance(ins, Label):
+            reset = False
+        elif isinstance(ins, SetOutput) and ins.port == "DO" and ins.index == out:
+            reset = not ins.on
+        elif isinstance(ins, Abort) and not reset:
+            lines.append(k + 1)
+    return lines
+
+
+def abort_findings(
+    programs: dict[Arm, Program], cell: Cell, called: Mapping[str, Program] = NONE_CALLED
+) -> list[Violation]:
     """A violation at each ABORT reached, since its branch's label, without the hand-shake
-    output reset, in a program that raises that output."""
+    output reset, in a program that raises that output (or in a program it calls)."""
     found = []
     for arm, program in programs.items():
         out = cell.arm(arm).handshake.out_do
-        raised = SetOutput("DO", out, True)
-        if raised not in program.instructions:
+        runs = reached(program, called)
+        if not any(SetOutput("DO", out, True) in p.instructions for p in runs):
             continue
-        reset = True  # before the first label the output has been set OFF at the start
-        for k, ins in enumerate(program.instructions):
-            if isinstance(ins, Label):
-                reset = False
-            elif isinstance(ins, SetOutput) and ins.port == "DO" and ins.index == out:
-                reset = not ins.on
-            elif isinstance(ins, Abort) and not reset:
-                message = (
-                    f"ABORT without DO[{out}]=OFF in its branch: the partner waiting for this "
-                    "arm could see the output ON and go on alone; reset it before ABORT"
-                )
-                found.append(Violation(arm=arm, program=program.name, line=k + 1, time_s=0.0,
-                                       kind="io", message=message))  # fmt: skip
+        message = (
+            f"ABORT without DO[{out}]=OFF in its branch: the partner waiting for this "
+            "arm could see the output ON and go on alone; reset it before ABORT"
+        )
+        found += [
+            Violation(arm=arm, program=p.name, line=line, time_s=0.0, kind="io", message=message)
+            for p in runs
+            for line in _unreset_aborts(p, out, main=p is program)
+        ]
     return found

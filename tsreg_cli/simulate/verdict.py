@@ -43,9 +43,10 @@ class Goal(NamedTuple):
     grasps: list[dict[Arm, int]]
 
 
-def _line_at(samples: ArmSamples, t: float) -> int:
-    i = int(np.searchsorted(samples.times, t, side="right")) - 1
-    return int(samples.lines[max(i, 0)])
+def _site_at(samples: ArmSamples, t: float) -> tuple[str, int]:
+    """The program and /MN line of the motion at ``t`` seconds."""
+    i = max(int(np.searchsorted(samples.times, t, side="right")) - 1, 0)
+    return str(samples.programs[i]), int(samples.lines[i])
 
 
 def _blame(
@@ -56,10 +57,11 @@ def _blame(
     message: str,
 ) -> Violation:
     arm = worst.arm
+    program, line = _site_at(samples[arm], worst.time) if arm in samples else ("", 0)
     return Violation(
         arm=arm,
-        program=traces[arm].program if arm in traces else "",
-        line=_line_at(samples[arm], worst.time) if arm in samples else 0,
+        program=program or (traces[arm].program if arm in traces else ""),
+        line=line,
         time_s=worst.time,
         kind=kind,
         message=message,
@@ -94,10 +96,12 @@ def beyond_tolerance(
     return at, beyond
 
 
-def _arm_violation(trace: ArmTrace, kind: ViolationKind, message: str, line: int = 0) -> Violation:
+def _arm_violation(
+    trace: ArmTrace, kind: ViolationKind, message: str, line: int = 0, program: str = ""
+) -> Violation:
     return Violation(
         arm=trace.arm,
-        program=trace.program,
+        program=program or trace.program,
         line=line,
         time_s=trace.end_time,
         kind=kind,
@@ -122,7 +126,9 @@ def grasp_findings(
                     f"step {k}: took node {grasp.node}, {along * 1000:.0f} mm along the object "
                     f"from node {node}, which the warp grasps"
                 )
-                found.append(_arm_violation(trace, "grasp_missed", message, grasp.line))
+                found.append(
+                    _arm_violation(trace, "grasp_missed", message, grasp.line, grasp.program)
+                )
         for k, node in needed[len(closed) :]:
             message = (
                 f"step {k}: the gripper never closed on the object (the warp grasps node {node})"
