@@ -51,8 +51,10 @@ MAX_ALARM: Final = 100
 MAX_REGISTER: Final = 9999
 """Largest R[] and PR[] index accepted (a controller has 200 R[] and 100 PR[] unless it is set
 up with more)."""
-MAX_PAYLOAD: Final = 10
-"""PAYLOAD[1..10]: the controller's payload schedules."""
+MAX_PAYLOAD: Final = 99
+"""Largest PAYLOAD[] schedule accepted (a controller has 10 unless it is set up with more; public
+backups select up to PAYLOAD[15]): the playback does not model the payload, this only refuses a
+typo."""
 MAX_MM: Final = 10000.0
 """Largest |X|, |Y|, |Z| of a position (10 m: far beyond any reach, so a typo is refused here)."""
 MAX_JOINT_DEG: Final = 360.0

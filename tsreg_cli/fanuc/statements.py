@@ -71,7 +71,7 @@ EXPECTED: Final = {
     "IF": "'IF R[n]<op><value>,JMP LBL[n]' or ',CALL NAME' (conditions on R[] and PR[n,j], "
     "joined by AND or by OR; op one of = <> < > <= >=)",
     "CALL": "'CALL NAME' (a program without arguments)",
-    "PAYLOAD": "'PAYLOAD[<1-10>]'",
+    "PAYLOAD": "'PAYLOAD[<1-99>]'",
     "END": "'END'",
 }
 """What each instruction tsreg reads looks like, by its first word."""
