@@ -13,7 +13,7 @@ from tsreg_cli.fanuc.program import Call, Instruction, Program, Remark, WaitTime
 from tsreg_cli.fanuc.writer import write_ls
 from tsreg_cli.models.cell import Cell
 from tsreg_cli.plan.folder import plan_goal, read_plan
-from tsreg_cli.plan.gate import gate
+from tsreg_cli.plan.gate import GatedPlan, gate
 from tsreg_cli.simulate.playback import play_back
 
 CELL = Cell()
@@ -26,15 +26,17 @@ def macro(name: str, *then: str) -> str:
     return write_ls(Program(name, "", body, (), subtype="Macro"))
 
 
-PLANNED: dict[str, float] = {}
+@pytest.fixture
+def planned() -> GatedPlan:
+    result = gate(rope_drag_warp(0.62), CELL, force=False)
+    assert result.problems == []
+    return result
 
 
 @pytest.fixture
-def folder(tmp_path: Path) -> Path:
+def folder(tmp_path: Path, planned: GatedPlan) -> Path:
     """The rope drag's plan, its right arm calling WAVE where it said 'done'."""
-    result = gate(rope_drag_warp(0.62), CELL, force=False)
-    assert result.problems == []
-    PLANNED["duration"] = result.report.duration_s
+    result = planned
     for name, text in result.files.items():
         (tmp_path / name).write_text(text)
     right = tmp_path / "TSREG_R.LS"
@@ -50,7 +52,9 @@ def call_line(path: Path, name: str) -> int:
     )
 
 
-def test_called_programs_are_read_from_the_folder_and_played_back(folder: Path) -> None:
+def test_called_programs_are_read_from_the_folder_and_played_back(
+    folder: Path, planned: GatedPlan
+) -> None:
     plan = read_plan(folder)
     assert sorted(plan.called) == ["HELLO", "TSREG_L", "TSREG_R", "WAVE"]
     assert plan.called["WAVE"].subtype == "Macro"
@@ -59,15 +63,13 @@ def test_called_programs_are_read_from_the_folder_and_played_back(folder: Path) 
         plan.programs, CELL, start, plan_goal(plan.manifest), called=plan.called
     ).report
     assert report.verdict == "pass", report.violations
-    plain = play_back(plan.programs, CELL, start, plan_goal(plan.manifest), called={}).report
-    assert [(v.kind, v.program) for v in plain.violations] == [("call", "TSREG_R")]
-    assert plain.violations[0].line == int(
-        re.search(r"(\d+):  CALL WAVE", (folder / "TSREG_R.LS").read_text())[1]  # type: ignore[index]
-    )
-    assert (
-        report.duration_s == pytest.approx(plain.duration_s + 0.2, abs=1e-6)
-        or report.duration_s > plain.duration_s
-    )
+    assert report.duration_s == pytest.approx(planned.report.duration_s + 0.2)  # WAVE's and HELLO's
+    unloaded = play_back(plan.programs, CELL, start, plan_goal(plan.manifest)).report
+    calling = re.search(r"(\d+):  CALL WAVE", (folder / "TSREG_R.LS").read_text())
+    assert calling is not None
+    assert [(v.kind, v.program, v.line) for v in unloaded.violations] == [
+        ("call", "TSREG_R", int(calling[1]))
+    ]
 
 
 def test_a_call_of_a_program_the_folder_lacks_is_refused_at_its_line(folder: Path) -> None:

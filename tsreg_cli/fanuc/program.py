@@ -1,7 +1,8 @@
 """A teach-pendant program as data: the instructions of /MN and the positions of /POS.
 
 The writer turns a :class:`Program` into .LS text and the parser turns .LS text back into one, so
-``parse(write(p)) == p`` for every program tsreg writes.
+``parse(write(p)) == p`` for every program tsreg writes, and for every program the parser read
+(from a controller's backup, say) the text tsreg writes of it reads back the same.
 """
 
 from dataclasses import dataclass

@@ -4,13 +4,14 @@
 or J1..J6 as the program set them). A register the program has not set holds whatever the last
 program left on the controller: reading one is a :class:`Problem`, as are a division by zero and
 the sum of a joint and a Cartesian position. Every function is pure: it returns the new
-registers or the problem.
+registers (read-only mappings) or the problem.
 """
 
 import math
 import operator
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
+from types import MappingProxyType
 from typing import Final
 
 from tsreg_cli.fanuc.program import CartesianPos, Position, Program
@@ -111,13 +112,14 @@ def set_register(
         return value
     target = ins.target
     if isinstance(target, Register):
-        return {**numbers, target.index: value}, positions
+        return MappingProxyType({**numbers, target.index: value}), positions
     pos = position_register(target.register, positions)
     if isinstance(pos, Problem):
         return pos
     values = list(_values(pos))
     values[target.element - 1] = value
-    return numbers, {**positions, target.register: _with_values(pos, tuple(values))}
+    changed = _with_values(pos, tuple(values))
+    return numbers, MappingProxyType({**positions, target.register: changed})
 
 
 def _position(op: PosOperand, program: Program, positions: Positions) -> Position | Problem:
@@ -145,7 +147,7 @@ def set_position(ins: SetPosition, program: Program, positions: Positions) -> Po
         value = right if isinstance(right, Problem) else _combined(value, ins.op, right)
     if isinstance(value, Problem):
         return value
-    return {**positions, ins.target.index: replace(value, index=ins.target.index)}
+    return MappingProxyType({**positions, ins.target.index: replace(value, index=ins.target.index)})
 
 
 _COMPARE: Final[dict[str, Callable[[float, float], bool]]] = {
