@@ -58,7 +58,9 @@ class Handshake(TsregModel):
     output and waiting (bounded) for the partner's to be OFF, so a stale ON left by an aborted run
     stops it before it moves; it then waits ``start_window_s`` (the partner may be started that
     much later and still see it OFF), goes HOME and passes a first sync point with the partner.
-    The dwells let the partner's input scan see each level.
+    The dwells let the partner's input scan see each level. The waits are there for a partner
+    that is late: the playback checks each program against its partner ``late_s`` late at every
+    sync point as well as on time.
     """
 
     out_do: Port = Field(11, description="DO this arm pulses at each sync point")
@@ -75,6 +77,24 @@ class Handshake(TsregModel):
         le=60,
         description="how much later than this arm's program the partner's may be started, seconds",
     )
+    late_s: float = Field(
+        10.0,
+        gt=0,
+        le=600,
+        description="how late the partner may be at any sync point, seconds: the playback also "
+        "runs this arm's program against the partner pausing this long before each of its "
+        "hand-shake outputs, and fails an arm that then moves or grips past a sync point before "
+        "the partner reached it (a hand-shake wait missing)",
+    )
+
+    @model_validator(mode="after")
+    def _late_within_timeout(self) -> "Handshake":
+        if self.late_s >= self.timeout_s:
+            raise ValueError(
+                f"late_s {self.late_s:g} s must be below timeout_s {self.timeout_s:g} s: a "
+                "partner that late is an alarm, not a late partner"
+            )
+        return self
 
 
 def _check_joints(name: str, joints: tuple[float, ...]) -> None:

@@ -729,6 +729,13 @@ def next_answer(
     return min(waiting, key=lambda a: waiting[a].time + waiting[a].timeout), None
 
 
+class Run(NamedTuple):
+    """Both programs run together: what each did and its hand-shake output levels in time."""
+
+    traces: dict[Arm, ArmTrace]
+    outputs: dict[Arm, History]
+
+
 def run_programs(
     programs: dict[Arm, Program],
     cell: Cell,
@@ -737,6 +744,15 @@ def run_programs(
     """Run both arms' programs together; hand-shake outputs of one are the other's inputs.
     ``called``: the programs a CALL may run, by name (each controller runs its own copy, with
     its own registers)."""
+    return run_with_outputs(programs, cell, called).traces
+
+
+def run_with_outputs(
+    programs: dict[Arm, Program],
+    cell: Cell,
+    called: Mapping[str, Program] = MappingProxyType({}),
+) -> Run:
+    """:func:`run_programs`, keeping each program's hand-shake output levels in time."""
     processes = {
         arm: arm_process(p, arm, cell.arm(arm), cell, called) for arm, p in programs.items()
     }
@@ -755,4 +771,4 @@ def run_programs(
             arm, answer = next_answer(waiting, histories, set(processes) - set(traces))
             del waiting[arm]
             due.append((arm, answer))
-    return traces
+    return Run(traces, histories)

@@ -25,7 +25,11 @@ from tsreg_cli.simulate.interpreter import ArmTrace, GripEvent, run_programs
 from tsreg_cli.simulate.limits import limitations
 from tsreg_cli.simulate.motion import ArmSamples, sample_arm
 from tsreg_cli.simulate.rope import settle
-from tsreg_cli.simulate.safeguards import abort_findings, stale_start_findings
+from tsreg_cli.simulate.safeguards import (
+    abort_findings,
+    late_partner_findings,
+    stale_start_findings,
+)
 from tsreg_cli.simulate.scene import (
     ObjectModel,
     Scene,
@@ -292,6 +296,7 @@ def play_back(
         *shape_finding(report, cell, goal, traces),
         *unmodelled_finding(goal, model, traces),
         *stale_start_findings(programs, cell, called),
+        *late_partner_findings(programs, cell, called),
         *abort_findings(programs, cell, called),
     ]
     return Playback(judged(report, violations), walked.frames, motions.samples)
