@@ -82,6 +82,7 @@ def test_without_detection_a_reversed_test_is_grasped_at_its_pinned_end() -> Non
     step = warp.steps[0]
     assert not step.reversed
     assert step.grasp_nodes["right"] >= pair.test.shape[0] - 3  # the pinned end: wrong
+    assert step.grasp_nodes["right"] not in step.before.pinned  # but never the pin itself
 
 
 @pytest.mark.parametrize("space", ["tangent", "cartesian"])

@@ -29,7 +29,7 @@ def register_command(
 
     from tsreg_cli.fileio import load_model, save_model
     from tsreg_cli.models import NodeSet
-    from tsreg_cli.registration import register_pair, to_model
+    from tsreg_cli.registration import Pins, register_pair, to_model
     from tsreg_cli.registration.wording import orientation_line
 
     params = options.params
@@ -41,6 +41,7 @@ def register_command(
             np.asarray(test_state.nodes, dtype=np.float64),
             params,
             bar,
+            pins=Pins(train_state.pinned, test_state.pinned),
         )
     outcome = pair.outcome
     save_model(out, to_model(outcome, params))

@@ -18,15 +18,17 @@ from tsreg_cli.errors import PipelineError
 from tsreg_cli.models.nodes import Demonstration, NodeSet
 from tsreg_cli.models.registration import RegistrationParams
 from tsreg_cli.models.run import DemoScore, DemoSelection
-from tsreg_cli.registration.pair import fit_cost, register_pair
+from tsreg_cli.registration.pair import Pins, fit_cost, register_pair
 
 
 def demo_score(
     demonstration: Demonstration, recording: str, test: NodeSet, params: RegistrationParams
 ) -> DemoScore:
     """One demonstration's registration onto the test state (rank 1 until ranked)."""
-    train = nodes_array(demonstration.steps[0].before)
-    pair = register_pair("tangent", train, nodes_array(test), params)
+    first = demonstration.steps[0].before
+    train = nodes_array(first)
+    pins = Pins(first.pinned, test.pinned)
+    pair = register_pair("tangent", train, nodes_array(test), params, pins=pins)
     return DemoScore(
         recording=recording,
         rank=1,

@@ -11,9 +11,12 @@ command is :mod:`tsreg_cli.commands.register`; the CPD itself is :mod:`tsreg_cli
 from tsreg_cli.registration.files import check_states, from_model, to_model
 from tsreg_cli.registration.frame import PairFrame, pair_frame
 from tsreg_cli.registration.pair import (
+    NO_PINS,
     PairRegistration,
+    Pins,
     direction_mismatch,
     fit_cost,
+    pinned_order,
     read_pair,
     register_aligned,
     register_pair,
@@ -36,9 +39,11 @@ from tsreg_cli.registration.register import (
 
 __all__ = [
     "IDENTITY",
+    "NO_PINS",
     "NodeDigests",
     "PairFrame",
     "PairRegistration",
+    "Pins",
     "PlanarRigid",
     "RegistrationOutcome",
     "aligned_turns",
@@ -49,6 +54,7 @@ __all__ = [
     "fit_cost",
     "from_model",
     "pair_frame",
+    "pinned_order",
     "planar_alignment",
     "read_pair",
     "register_aligned",

@@ -31,6 +31,8 @@ def orientation_line(pair: PairRegistration, params: RegistrationParams) -> str:
     text = order_words(pair.reversed, pair.mismatch_deg, pair.other_mismatch_deg)
     if params.orientation == "given":
         text += " (--orientation given)"
+    elif pair.by_pins:
+        text += " (fixed by the pinned nodes)"
     if not params.prealign:
         return text
     a = pair.alignment

@@ -13,9 +13,15 @@ key-frame position, T' = f(T); the target is f(training after-state) resampled a
 node count (material points evenly along the training's nodes).
 
 Test and training may have different node counts. A test state numbered from the other end
-(``reversed``, found by the registration) is warped numbered from the training's end and given
-back in its own order. With ``params.prealign`` the whole training step is first turned and
-shifted in the table plane onto the test state.
+(``reversed``, found by the registration, or fixed by the pinned nodes when both states mark
+some) is warped numbered from the training's end and given back in its own order.
+
+A gripper never holds a pinned node: its training node is the nearest node to its grasp key
+frame that is not pinned, its test node the one of the test nodes not pinned that corresponds
+to that training node most (the paper's argmax, over the nodes a gripper can take).
+
+With ``params.prealign`` the whole training step is first turned and shifted in the table plane
+onto the test state.
 """
 
 from collections.abc import Sequence
@@ -24,11 +30,11 @@ from typing import NamedTuple
 import numpy as np
 
 from tsreg_cli.arrays import FloatArray, nodes_array
-from tsreg_cli.errors import WarpError
+from tsreg_cli.errors import RegistrationError, WarpError
 from tsreg_cli.models.nodes import Arm, Demonstration, KeyFrame, NodeSet, Step
 from tsreg_cli.models.registration import RegistrationParams, Space
 from tsreg_cli.models.warp import RigidAlignment, Warp, WarpStep
-from tsreg_cli.registration.pair import PairRegistration, read_pair, register_aligned
+from tsreg_cli.registration.pair import PairRegistration, Pins, read_pair, register_aligned
 from tsreg_cli.registration.prealign import IDENTITY, PlanarRigid, planar_alignment
 from tsreg_cli.registration.register import RegistrationOutcome, cartesian_map, state_digests
 from tsreg_cli.registration.spatial import uses_height
@@ -48,14 +54,36 @@ from tsreg_cli.warp.target import (
 )
 
 
-def nearest_node(nodes: FloatArray, point: FloatArray) -> int:
-    """Index of the node (of (n, 3) nodes) nearest to ``point`` (3,)."""
-    return int(np.argmin(np.linalg.norm(nodes - point, axis=1)))
+def _free(count: int, pinned: Sequence[int]) -> FloatArray:
+    """(count,) bool: the nodes that are not pinned."""
+    free: FloatArray = np.ones(count, dtype=bool)
+    free[list(pinned)] = False
+    return free
 
 
-def test_grasp_node(correspondence: FloatArray, train_node: int) -> int:
-    """n = argmax over test nodes of C[n, m] for the training grasp node m."""
-    return int(np.argmax(correspondence[:, train_node]))
+def nearest_node(nodes: FloatArray, point: FloatArray, pinned: Sequence[int] = ()) -> int:
+    """Index of the node (of (n, 3) nodes) nearest to ``point`` (3,), of those not ``pinned``
+    (an error when every node is)."""
+    free = _free(len(nodes), pinned)
+    if not free.any():
+        raise WarpError(f"every one of the {len(nodes)} nodes is pinned: no node to grasp")
+    distance = np.where(free, np.linalg.norm(nodes - point, axis=1), np.inf)
+    return int(np.argmin(distance))
+
+
+def test_grasp_node(correspondence: FloatArray, train_node: int, pinned: Sequence[int] = ()) -> int:
+    """n = argmax of C[n, m] for the training grasp node m, over the test nodes not ``pinned``
+    (a pinned node is held by the scene, not a gripper); an error when none of those corresponds
+    to m at all."""
+    column = correspondence[:, train_node]
+    weights = np.where(_free(len(column), pinned), column, -np.inf)
+    n = int(np.argmax(weights))
+    if not weights[n] > 0.0:
+        raise WarpError(
+            f"no test node that is not pinned (pinned: {sorted(pinned)}) corresponds to "
+            f"training node {train_node}: no node to grasp"
+        )
+    return n
 
 
 class StepWarp(NamedTuple):
@@ -81,13 +109,19 @@ def flipped(state: NodeSet) -> NodeSet:
     )
 
 
-def _grasps(step: Step, motions: Sequence[ArmMotion], c: FloatArray) -> dict[Arm, tuple[int, int]]:
+def _grasps(
+    step: Step, motions: Sequence[ArmMotion], c: FloatArray, test_pinned: Sequence[int], where: str
+) -> dict[Arm, tuple[int, int]]:
+    """Each arm's (training node, test node), neither of them pinned."""
     train_before = nodes_array(step.before)
     grasp: dict[Arm, tuple[int, int]] = {}
     for motion in motions:
         frame = step.keyframes[motion.frames[motion.grasp]]
-        m = nearest_node(train_before, np.asarray(frame.position))
-        grasp[motion.arm] = (m, test_grasp_node(c, m))
+        try:
+            m = nearest_node(train_before, np.asarray(frame.position), step.before.pinned)
+            grasp[motion.arm] = (m, test_grasp_node(c, m, test_pinned))
+        except WarpError as err:
+            raise WarpError(f"{where}: the {motion.arm} arm's grasp: {err}") from None
     return grasp
 
 
@@ -98,6 +132,7 @@ def _tangent_shape(
     pair: PairRegistration,
     anchor_rule: AnchorRule,
     params: RegistrationParams,
+    where: str,
 ) -> _Shape:
     """Target, grasps, anchor and key frames in tangent space; a reversed test is worked on
     numbered from the training's end and the indices are given back in its own order."""
@@ -109,7 +144,7 @@ def _tangent_shape(
         rule = n - 1 - anchor_rule if isinstance(anchor_rule, int) else anchor_rule
     train_before, train_after = nodes_array(step.before), nodes_array(step.after)
     test = nodes_array(view)
-    grasp = _grasps(step, motions, c)
+    grasp = _grasps(step, motions, c, view.pinned, where)
     travel = np.linalg.norm(train_after - train_before, axis=1)
     anchor = choose_anchor(rule, view, grasp, travel)
     if uses_height(params, train_before, train_after, test):
@@ -145,12 +180,14 @@ def _cartesian_shape(
     test_before: NodeSet,
     pair: PairRegistration,
     params: RegistrationParams,
+    where: str,
 ) -> _Shape:
     train_after = nodes_array(step.after)
     c = pair.outcome.correspondence
     f = cartesian_map(params, pair.outcome.field)
     target = cartesian_target(f(train_after), len(test_before.nodes), pair.reversed)
-    return _Shape(target, _grasps(step, motions, c), 0, cartesian_keyframes(step, f))
+    grasp = _grasps(step, motions, c, test_before.pinned, where)
+    return _Shape(target, grasp, 0, cartesian_keyframes(step, f))
 
 
 def _alignment_record(alignment: PlanarRigid) -> RigidAlignment:
@@ -166,19 +203,21 @@ class _Reuse(NamedTuple):
 def _pair(
     space: Space,
     step: Step,
-    test: FloatArray,
+    state: NodeSet,
     params: RegistrationParams,
     reuse: _Reuse,
     where: str,
 ) -> tuple[Step, PairRegistration]:
-    """The step as registered (pre-aligned when asked) and its registration onto ``test``."""
+    """The step as registered (pre-aligned when asked) and its registration onto ``state``."""
+    test = nodes_array(state)
     original = nodes_array(step.before)
     alignment = planar_alignment(original, test) if params.prealign else IDENTITY
     aligned = moved_step(step, alignment) if params.prealign else step
     train_before = nodes_array(aligned.before)
+    pins = Pins(step.before.pinned, state.pinned)
     registration = reuse.registration
     if registration is None:
-        pair = register_aligned(space, train_before, test, params, reverse=reuse.reverse)
+        pair = register_aligned(space, train_before, test, params, reverse=reuse.reverse, pins=pins)
         outcome = pair.outcome._replace(states=state_digests(original, test))
         return aligned, pair._replace(alignment=alignment, outcome=outcome)
     expected = (test.shape[0], train_before.shape[0])
@@ -187,7 +226,11 @@ def _pair(
             f"{where}: the registration's correspondence is {registration.matches.shape}, "
             f"the states need {expected} (test nodes x training nodes)"
         )
-    return aligned, read_pair(registration, train_before, test, params, alignment)
+    try:
+        pair = read_pair(registration, train_before, test, params, alignment, pins=pins)
+    except RegistrationError as err:
+        raise WarpError(f"{where}: {err}") from None
+    return aligned, pair
 
 
 def warp_step(
@@ -208,11 +251,11 @@ def warp_step(
     """
     motions = arm_motions(step, where)
     reuse = _Reuse(registration, reverse)
-    aligned, pair = _pair(space, step, nodes_array(test_before), params, reuse, where)
+    aligned, pair = _pair(space, step, test_before, params, reuse, where)
     if space == "tangent":
-        shape = _tangent_shape(aligned, motions, test_before, pair, anchor_rule, params)
+        shape = _tangent_shape(aligned, motions, test_before, pair, anchor_rule, params, where)
     else:
-        shape = _cartesian_shape(aligned, motions, test_before, pair, params)
+        shape = _cartesian_shape(aligned, motions, test_before, pair, params, where)
     reg = pair.outcome
     warped = WarpStep(
         before=test_before,
