@@ -62,10 +62,13 @@ def test_a_grasp_yaw_near_home_is_kept() -> None:
     assert turn(written["approach"] - home_yaw() - 30.0) == pytest.approx(0.0, abs=1e-3)
 
 
-def test_the_held_turn_is_the_warps_whatever_the_grasp_yaw() -> None:
-    warp = drag(home_yaw() + 150.0, turn=100.0)
+@pytest.mark.parametrize(("asked", "held"), [(60.0, 60.0), (100.0, -80.0), (-135.0, 45.0)])
+def test_the_held_turn_is_the_warps_up_to_a_half_turn_whatever_the_grasp_yaw(
+    asked: float, held: float
+) -> None:
+    warp = drag(home_yaw() + 150.0, turn=asked)
     written = rs(plan_programs(warp, CELL).programs["right"])
-    assert turn(written["place"] - written["grasp"]) == pytest.approx(100.0, abs=1e-3)
+    assert turn(written["place"] - written["grasp"]) == pytest.approx(held, abs=1e-3)
     assert written["retreat"] == written["release"] == written["place"]
 
 

@@ -250,8 +250,9 @@ class Tolerances(TsregModel):
         120.0,
         ge=90.0,
         le=360.0,
-        description="largest turn of the open jaws about the tool axis in one move to a "
-        "Cartesian position (half-turn symmetric jaws never need more than 90 deg)",
+        description="largest turn of the jaws about the tool axis in one move: holding the "
+        "object, or open towards a Cartesian position (half-turn symmetric jaws never need more "
+        "than 90 deg: the plan turns each key frame by the half turn nearest the one before)",
     )
 
 

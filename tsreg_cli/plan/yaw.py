@@ -1,11 +1,19 @@
-"""The yaw of each grasp: R or R + 180 deg, whichever turns the open jaws less.
+"""The yaw of each key frame: R or R + 180 deg, whichever turns the jaws least.
 
-A parallel gripper looks the same after a half turn about its axis, so the jaws may close across
-the object at R or at R + 180. Once they hold it the choice is fixed: the held part turns with
-them, and a half turn more would lay it down reversed. The choice is therefore made per episode,
-the frames of one arm in one step (an arm still holding from the previous step keeps its turn).
-Of the two, the reachable one whose first (free) move turns the jaws within the cell's limit is
-taken; when both are, the one that winds the wrist (J6) least over the episode and back to HOME.
+A parallel gripper looks the same after a half turn about its axis, so at every key frame the
+jaws close across (or hold) the object along the same line at R as at R + 180: the warp gives
+each frame's R only up to a half turn (a demonstration taught with the least wrist turn flips the
+jaws against the object between grasp and place whenever the object turns more than 90 deg
+there, and the warp carries that over). Each key frame after the first of an episode (the frames
+of one arm in one step) therefore takes the half turn nearest the key frame before it, and an
+arm still holding from the previous step goes on from where its wrist is: the twist between
+consecutive key frames of a held object is at most 90 deg, and their total the least. On a
+U-turned rope whose warp asks R -172 deg at the grasp and 0 deg at the place, the jaws turn
+8 deg, not 172.
+
+The first key frame's half turn is chosen per episode: of the two, the reachable one whose first
+(free) move turns the jaws within the cell's limit; when both are, the one that winds the wrist
+(J6) least over the episode and back to HOME.
 """
 
 from collections.abc import Callable, Iterator
@@ -40,6 +48,27 @@ def _turned(wp: Waypoint, offset: float) -> Waypoint:
     return wp._replace(wpr_deg=np.array([w, p, float(wrap_deg(np.array(r + offset)))]))
 
 
+def nearest_half_turn(wp: Waypoint, previous_r: float) -> Waypoint:
+    """``wp`` at R or R + 180, whichever is nearer ``previous_r`` (degrees); R on a tie."""
+    step = float(wrap_deg(np.array(float(wp.wpr_deg[2]) - previous_r)))
+    return _turned(wp, 180.0) if abs(step) > 90.0 + 1e-9 else wp
+
+
+def chained(episode: list[Waypoint], offset: float, previous_r: float | None) -> list[Waypoint]:
+    """The episode's waypoints turned least from one to the next: the first by ``offset`` (or,
+    after ``previous_r``, the half turn nearest it), each later one the half turn nearest the
+    one before it."""
+    out: list[Waypoint] = []
+    for wp in episode:
+        if out:
+            out.append(nearest_half_turn(wp, float(out[-1].wpr_deg[2])))
+        elif previous_r is not None:
+            out.append(nearest_half_turn(wp, previous_r))
+        else:
+            out.append(_turned(wp, offset))
+    return out
+
+
 def _episodes(script: Script) -> Iterator[Script]:
     """The script's items grouped by step."""
     for _, items in groupby(script, key=lambda item: item.step):
@@ -61,10 +90,11 @@ def _trial(
     arm: Arm, cell: Cell, episode: list[Waypoint], offset: float, seed: FloatArray, solve: Solve
 ) -> Trial:
     home_j6 = float(from_fanuc(np.array(cell.arm(arm).home_deg))[5])
-    first = abs(jaw_turn(arm, cell, seed, _turned(episode[0], offset)))
+    turned = chained(episode, offset, None)
+    first = abs(jaw_turn(arm, cell, seed, turned[0]))
     clean, travel = True, 0.0
-    for wp in episode:
-        reached, ok = solve(_turned(wp, offset), seed)
+    for wp in turned:
+        reached, ok = solve(wp, seed)
         travel += abs(float(reached[5] - seed[5]))
         seed, clean = reached, clean and ok
     return Trial(offset, clean, first, travel + abs(float(seed[5]) - home_j6))
@@ -80,21 +110,25 @@ def _best(trials: list[Trial], limit: float) -> float:
 
 
 def turned_script(arm: Arm, cell: Cell, script: Script, solve: Solve) -> Script:
-    """``script`` with each episode's R turned by the half turn that moves the wrist least."""
+    """``script`` with each key frame's R turned by the half turn that moves the wrist least:
+    the first of an episode as :func:`_best` chooses, the others least from the one before."""
     seed = from_fanuc(np.array(cell.arm(arm).home_deg))
     park = from_fanuc(np.array(cell.arm(arm).park()))
     limit = cell.tolerances.wrist_twist_deg
-    holding, offset = False, 0.0
+    holding, last_r = False, 0.0
     out: Script = []
     for items in _episodes(script):
         wps = [item for item in items if isinstance(item, Waypoint)]
         if wps and not holding:
             trials = [_trial(arm, cell, wps, off, seed, solve) for off in (0.0, 180.0)]
-            offset = _best(trials, limit)
+            turns = iter(chained(wps, _best(trials, limit), None))
+        else:
+            turns = iter(chained(wps, 0.0, last_r))
         for item in items:
             if isinstance(item, Waypoint):
-                turned = _turned(item, offset)
+                turned = next(turns)
                 seed, _ = solve(turned, seed)
+                last_r = float(turned.wpr_deg[2])
                 out.append(turned)
                 continue
             if isinstance(item, Grip):

@@ -41,7 +41,7 @@ def _times(seg: Segment, dt: float) -> FloatArray:
 
 class Mount(NamedTuple):
     """One arm in the cell: its base and frames, the tool (4, 4) on its flange, its workspace and
-    the largest turn of the open jaws in one move to a Cartesian position, degrees."""
+    the largest turn of the jaws in one move (open: to a Cartesian position), degrees."""
 
     arm_cell: ArmCell
     tool: FloatArray
@@ -172,13 +172,21 @@ def jaw_turn(poses: FloatArray) -> float:
 
 
 def _twist(seg: Segment, ts: FloatArray, turn: float, limit: float) -> Finding | None:
-    """A move turning the jaws more than they need: open jaws towards a Cartesian position beyond
-    the limit (half-turn symmetric jaws need at most 90 deg), a held object beyond a half turn."""
+    """A move turning the jaws more than they need: a held object beyond a half turn or beyond
+    the limit, open jaws towards a Cartesian position beyond the limit (half-turn symmetric jaws
+    need at most 90 deg, open or holding: they hold the object along the same line)."""
     size = abs(turn)
     if seg.holding and size > HALF_TURN + 1e-6:
         message = (
             f"turns the held object {size:.0f} deg about the tool axis, the other way round is "
             f"{360.0 - size:.0f} deg"
+        )
+        return Finding(float(ts[0]), "wrist_twist", message)
+    if seg.holding and size > limit:
+        message = (
+            f"turns the held object {size:.0f} deg about the tool axis, more than the cell's "
+            f"{limit:.0f} deg: a half turn less ({abs(HALF_TURN - size):.0f} deg) holds it along "
+            "the same line"
         )
         return Finding(float(ts[0]), "wrist_twist", message)
     if not seg.holding and seg.config is not None and size > limit:
