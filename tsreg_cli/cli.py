@@ -13,6 +13,8 @@ from typing import Any
 import typer
 from typer.core import TyperGroup
 
+from tsreg_cli.errors import EXIT_FAILED, EXIT_INTERRUPTED, exit_code_lines
+
 # tsreg's matrices are small to mid-sized: one BLAS thread per process is faster than two that
 # contend (measured: a 300 x 300 Cholesky solve 0.45 ms vs 265 ms on a loaded 2-core machine).
 # Export OPENBLAS_NUM_THREADS / OMP_NUM_THREADS to choose otherwise.
@@ -57,9 +59,10 @@ class OneLineUsageErrors(TyperGroup):
             else:  # `tsreg` alone: the help, as Click shows it
                 exc.show()  # type: ignore[attr-defined]
             sys.exit(exc.exit_code)
-        except typer.Abort:
-            typer.echo("tsreg: error: aborted", err=True)
-            sys.exit(1)
+        except typer.Abort as exc:  # Click's: Ctrl-C (or end of input) outside a command's body
+            interrupted = isinstance(exc.__context__, KeyboardInterrupt)
+            typer.echo(f"tsreg: error: {'interrupted' if interrupted else 'aborted'}", err=True)
+            sys.exit(EXIT_INTERRUPTED if interrupted else EXIT_FAILED)
         sys.exit(code if isinstance(code, int) else 0)
 
 
@@ -79,6 +82,7 @@ app = typer.Typer(
         "Teach a dual-arm robot rope and cloth manipulation from one demonstration, by "
         "tangent-space point set registration."
     ),
+    epilog="\n\n".join(["Exit codes:", *exit_code_lines()]),
     no_args_is_help=True,
     context_settings={"help_option_names": ["-h", "--help"]},
     pretty_exceptions_enable=False,

@@ -29,9 +29,46 @@ def _check_outputs(out: Path, stderr: str) -> None:
     assert float(rows[3]["max_stretch"]) == 0.25
     assert "| curled | ok | pass |" in (out / "batch.md").read_text()
     assert "missing: FAILED: " in stderr
-    assert stderr.rstrip().endswith(
-        f"tsreg batch: error: 1 of 3 pair(s) failed (see {out / 'batch.md'})"
+    assert stderr.splitlines()[-2:] == [
+        f"tsreg batch: error: 1 of 3 pair(s) failed (see {out / 'batch.md'})",
+        f"tsreg batch: error: 1 of 3 pair(s) have a space whose playback failed: curled (see "
+        f"{out / 'batch.md'})",
+    ]
+
+
+@pytest.mark.parametrize(("pairs", "code"), [(("gentle",), 0), (("gentle", "curled"), 1)])
+def test_a_failing_space_of_any_pair_is_exit_1_as_in_run(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, pairs: tuple[str, ...], code: int
+) -> None:
+    """Every pair ran: exit 0 only when every space of every pair passed, else 1 (as `tsreg
+    run` on the failing pair), the tables and run folders written whole all the same."""
+    import json
+
+    monkeypatch.setattr(jobs, "run_pair_task", fake_run_pair)
+    stretch = {"gentle": 0.0, "curled": 0.25}
+    lines = ["pairs:"]
+    for name in pairs:
+        (tmp_path / f"{name}.json").write_text(
+            json.dumps({"length": 0.5, "stretch": stretch[name]})
+        )
+        lines.append(f"  - {{name: {name}, train: gentle.json, test: {name}.json}}")
+    (tmp_path / "batch.yaml").write_text("\n".join(lines) + "\n")
+    out = tmp_path / "out"
+    result = runner.invoke(
+        app, ["batch", str(tmp_path / "batch.yaml"), "--out", str(out), "--workers", "1"]
     )
+    assert result.exit_code == code, result.stderr
+    errors = [line for line in result.stderr.splitlines() if " error: " in line]
+    if code:
+        assert errors == [
+            f"tsreg batch: error: 1 of 2 pair(s) have a space whose playback failed: curled "
+            f"(see {out / 'batch.md'})"
+        ]
+    else:
+        assert errors == []
+    for name in pairs:
+        assert (out / name / "summary.json").is_file()
+    assert {p.name for p in out.iterdir()} >= {"batch.csv", "batch.md"}
 
 
 def test_batch_on_a_dask_cluster(

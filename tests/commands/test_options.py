@@ -189,7 +189,7 @@ def test_tangent_takes_only_the_anchors_it_can_resolve(files: Path, tmp_path: Pa
         "pinned or a node index\n"
     )
     code, err = run("tangent", files / "free.nodes.json", "--anchor", "pinned", "--out", out)
-    assert code == 1
+    assert code == 2  # the option does not fit the input
     assert (
         err == f"tsreg tangent: error: --anchor pinned: {files / 'free.nodes.json'} has no "
         "pinned nodes\n"

@@ -115,8 +115,11 @@ def test_simulate_rejects_a_test_object_of_another_size(files: Path) -> None:
     code, err = run(
         "simulate", files / "plan", "--test", files / "other.json", "--out", files / "r.json"
     )
-    assert code == 1
-    assert "the test object has 11 nodes but the plan's targets have 31" in err
+    assert code == 2
+    assert (
+        f"{files / 'other.json'}: the test object has 11 nodes but the plan's targets have 31"
+        in err
+    )
 
 
 @pytest.mark.parametrize("name", ["ok", "far"])

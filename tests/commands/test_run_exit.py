@@ -1,5 +1,6 @@
-"""`tsreg run`'s exit code says whether every requested space passed; its summary names forced
-programs. (`run_pair` is stood in for: the stages themselves are tested in tests/pipeline.)"""
+"""`tsreg run`'s exit code says whether every requested space passed (a failing one: exit 1 and
+one error line naming it); its summary names forced programs. (`run_pair` is stood in for: the
+stages themselves are tested in tests/pipeline.)"""
 
 from pathlib import Path
 
@@ -64,3 +65,9 @@ def test_run_exits_1_when_a_requested_space_fails(
     for line, (name, verdict) in zip(lines, verdicts.items(), strict=True):
         assert line.split()[:2] == [name, verdict.upper()]
         assert line.endswith("(FORCED despite problems: not safe to run)") == (verdict == "fail")
+    errors = [ln for ln in result.stderr.splitlines() if ln.startswith("tsreg run: error: ")]
+    failed = " and the ".join(s for s, v in verdicts.items() if v == "fail")
+    assert errors == (
+        [f"tsreg run: error: the playback of the {failed} space failed; the run folder is "
+         f"complete ({tmp_path / 'o' / 'summary.json'})"] if code else []
+    )  # fmt: skip

@@ -150,7 +150,7 @@ def test_schemas_match_golden(name: str) -> None:
 def test_not_a_run_folder_writes_nothing(tmp_path: Path) -> None:
     out = tmp_path / "x.mcap"
     result = runner.invoke(app, ["export", str(tmp_path / "nope"), "--out", str(out)])
-    assert result.exit_code == 1
+    assert result.exit_code == 2
     assert result.stderr.startswith("tsreg export: error: ")
     assert not out.exists()
 

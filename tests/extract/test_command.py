@@ -47,6 +47,6 @@ def test_sample_writes_recording_sidecar_and_config(tmp_path: Path) -> None:
 
 def test_sample_rejects_unknown_names(tmp_path: Path) -> None:
     result = CliRunner().invoke(app, ["sample", "--out", str(tmp_path), "--only", "nope/x"])
-    assert result.exit_code == 1
+    assert result.exit_code == 2
     assert "unknown recording(s) ['nope/x']" in result.stderr
     assert not any(tmp_path.iterdir())

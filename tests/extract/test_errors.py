@@ -98,7 +98,7 @@ def test_command_reports_one_line_and_writes_nothing(tmp_path: Path) -> None:
     path = write_tampered(tmp_path / "r", lambda k, m: None if k == "depth" else m)
     out = tmp_path / "out"
     result = CliRunner().invoke(app, ["extract", str(path), "--out", str(out)])
-    assert result.exit_code == 1
+    assert result.exit_code == 2  # a recording without its depth topic: malformed
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("tsreg extract: error: ")
     assert not out.exists() or not any(out.iterdir())

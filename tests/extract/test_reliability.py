@@ -61,15 +61,15 @@ def _config(text: str, suffix: str = ".yaml") -> Case:
 
 
 CASES: dict[str, tuple[Case, int, str]] = {
-    "ros2 folder without metadata.yaml": (_folder_without_metadata, 1, r"bag: a folder without "
+    "ros2 folder without metadata.yaml": (_folder_without_metadata, 2, r"bag: a folder without "
                                           r"metadata\.yaml, not a ROS 2 bag; expected a ROS 1"),
-    "empty folder": (_empty_folder, 1, r"empty: an empty folder, not a ROS 2 bag"),
-    "json file": (_json_file, 1, r"nodes\.json: not a recording; expected a ROS 1 \.bag"),
-    "proc file": (lambda tmp: (Path("/proc/cpuinfo"), None), 1, r"/proc/cpuinfo: not a recording"),
-    "300-character name": (_long_name, 1, r"r{300}\.bag: cannot be opened: File name too long"),
-    "zero quaternion": (_zero_quaternion, 1, r"/tf_static: transform world -> "
+    "empty folder": (_empty_folder, 2, r"empty: an empty folder, not a ROS 2 bag"),
+    "json file": (_json_file, 2, r"nodes\.json: not a recording; expected a ROS 1 \.bag"),
+    "proc file": (lambda tmp: (Path("/proc/cpuinfo"), None), 2, r"/proc/cpuinfo: not a recording"),
+    "300-character name": (_long_name, 2, r"r{300}\.bag: cannot be opened: File name too long"),
+    "zero quaternion": (_zero_quaternion, 2, r"/tf_static: transform world -> "
                         r"camera_rgb_optical_frame: quaternion \(0, 0, 0, 0\) is not a rotation"),
-    "truncated bag": (_truncated, 1, r"r\.bag: "),
+    "truncated bag": (_truncated, 2, r"r\.bag: "),
     "voxel 10 m": (_config("cleanup: {voxel_m: 10}"), 2, r"cleanup\.voxel_m: Input should be "
                    r"less than or equal to 0\.01"),
     "1e8 nodes": (_config('{"curve": {"nodes": 1e8}}', ".json"), 2,
@@ -107,7 +107,7 @@ def test_a_truncated_bag_names_what_it_could_not_read(tmp_path: Path) -> None:
     recording, _ = _truncated(tmp_path)
     result = CliRunner().invoke(app, ["extract", str(recording), "--out", str(tmp_path / "o")])
     line = result.stderr.strip()
-    assert result.exit_code == 1 and ("not a readable recording" in line or "cannot" in line)
+    assert result.exit_code == 2 and ("not a readable recording" in line or "cannot" in line)
 
 
 def test_bounds_hold_for_every_entry_point(tmp_path: Path) -> None:

@@ -79,7 +79,7 @@ def test_summarize_without_a_playback_report_names_both_and_writes_nothing(tmp_p
     result = CliRunner().invoke(
         app, ["summarize", str(tmp_path), "--experiment", "x", "--train", "t", "--test", "u"]
     )
-    assert result.exit_code == 1
+    assert result.exit_code == 2
     folder = RunFolder(tmp_path)
     reports = [folder.space(s).report for s in SPACE_ORDER]
     assert result.stderr.splitlines() == [

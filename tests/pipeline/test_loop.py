@@ -8,7 +8,7 @@ import pytest
 from typer.testing import CliRunner
 
 from tsreg_cli.cli import app
-from tsreg_cli.errors import PipelineError
+from tsreg_cli.errors import RecordingError
 from tsreg_cli.fileio import load_model
 from tsreg_cli.models import NodeSet
 from tsreg_cli.models.run import RunSummary
@@ -30,7 +30,7 @@ def test_observations_are_the_states_before_steps_two_on() -> None:
     assert observations(states[:2], 4, "closed", Path("t")) == (None, states[1])
     assert observations(states, 3, "closed", Path("t")) == (None, *states[1:3])
     assert observations(states, 4, "open", Path("t")) == ()
-    with pytest.raises(PipelineError, match=r"^t: 4 states, but the demonstration has 2 step"):
+    with pytest.raises(RecordingError, match=r"^t: 4 states, but the demonstration has 2 step"):
         observations(states, 2, "closed", Path("t"))
 
 

@@ -1,8 +1,10 @@
-"""The reliability contract, case by case: corrupt and malformed files, extreme options, bad
-output paths. Each case runs one command and asserts its exit code, exactly the expected number
-of lines on stderr (one per problem), each `tsreg CMD: error: ...`, one of them matching the
-case's message, no traceback, and a workspace exactly as it was: inputs untouched, no output,
-no temporary, lock or folder left behind.
+"""The reliability contract, case by case: corrupt and malformed files and recordings, extreme
+options, bad output paths. Each case runs one command and asserts its exit code (the rule of
+tsreg_cli.errors.EXIT_CODES: 2 for what the command was given, 1 for an output it cannot
+write), exactly the expected number of lines on stderr (one per problem), each `tsreg CMD:
+error: ...`, one of them matching the case's message, no traceback, and a workspace exactly as
+it was: inputs untouched, no output, no temporary, lock or folder left behind. FAILED_WORK:
+work that runs and fails (exit 1), its outputs whole.
 """
 
 import json
@@ -228,7 +230,24 @@ MALFORMED = [
     Case("input: missing", tangent_of(lambda w: str(w / "none.json")), 2,
          r"none\.json: no such file"),
     Case("recording: an MCAP cut to a third", lambda w: ["extract", truncated_mcap(w), "--out",
-         str(w / "ex")], 1, r"cut\.mcap: not a readable recording"),
+         str(w / "ex")], 2, r"cut\.mcap: not a readable recording"),
+    Case("recording: missing", lambda w: ["extract", str(w / "none.bag"), "--out", str(w / "ex")],
+         2, r"none\.bag: no such recording"),
+    Case("recording: a JSON file", lambda w: ["extract", str(w / "demo.json"), "--out",
+         str(w / "ex")], 2, r"demo\.json: not a recording; expected a ROS 1 \.bag"),
+    Case("run: a missing test recording", lambda w: ["run", str(w / "rec"), str(w / "none.mcap"),
+         "--out", str(w / "o")], 2, r"none\.mcap: no such recording"),
+    Case("simulate: a test object of another node count",
+         lambda w: ["simulate", planned(w), "--test", nodes_variant(("nodes",), [
+             [0.3 + 0.01 * k, 0.0, 0.0] for k in SEVEN])(w), "--out", str(w / "s.json")], 2,
+         r"bad\.nodes\.json: the test object has 7 nodes but the plan's targets have 50"),
+    Case("report: a folder that is not a run", lambda w: ["report", str(w / "rec"), "--out",
+         str(w / "R.md")], 2, r"rec: not a run folder: no summary\.json"),
+    Case("summarize: a folder without playback reports", lambda w: ["summarize", str(w / "rec"),
+         "--experiment", "x", "--train", "t", "--test", "u"], 2,
+         r"rec: neither .*tangent/report\.json nor .*cartesian/report\.json exists"),
+    Case("export: no such run folder", lambda w: ["export", str(w / "none"), "--out",
+         str(w / "x.mcap")], 2, r"none: not a run folder \(no such directory\)"),
 ]  # fmt: skip
 
 EXTREME_OPTIONS = [
@@ -249,6 +268,15 @@ EXTREME_OPTIONS = [
          r"--index-scale: Input should be less than or equal to 1000000"),
     Case("demo --test-turn nan", lambda w: ["demo", "--out", str(w / "d"), "--test-turn", "nan"],
          2, r"--test-turn nan: expected -360 to 360 degrees"),
+    Case("tangent --anchor past the last node", lambda w: ["tangent", str(w / "test.nodes.json"),
+         "--anchor", "50", "--out", str(w / "t.json")], 2,
+         r"--anchor 50: .*test\.nodes\.json has nodes 0 to 49"),
+    Case("warp --anchor past the last node", lambda w: ["warp", str(w / "demo.json"),
+         str(w / "test.nodes.json"), "--anchor", "99", "--out", str(w / "w.json")], 2,
+         r"--anchor 99: .*test\.nodes\.json has nodes 0 to 49"),
+    Case("sample --only a recording it does not make", lambda w: ["sample", "--out",
+         str(w / "samples"), "--only", "nope/x"], 2,
+         r"--only: unknown recording\(s\) \['nope/x'\]"),
 ]  # fmt: skip
 
 BAD_OUTPUTS = [
@@ -322,6 +350,68 @@ def test_the_contract(case: Case, workspace: Path) -> None:
     assert all(line.startswith(f"tsreg {argv[0]}: error: ") for line in lines), result.stderr
     assert any(re.search(case.message, line) for line in lines), result.stderr
     assert "Traceback" not in result.stderr + result.stdout
+    assert snapshot(workspace) == before
+
+
+class Failure(NamedTuple):
+    """A case whose work runs and fails (exit 1): ``written`` is every file it leaves."""
+
+    id: str
+    argv: Argv
+    message: str  # a regular expression the last stderr line matches
+    written: tuple[str, ...] = ()
+
+
+def forced_cartesian_plan(w: Path) -> str:
+    """A plan of the demo's Cartesian warp, written despite its problems (--force)."""
+    argv = ["plan", str(w / "cartesian.warp.json"), "--force", "--out", str(w / "plan")]
+    assert CliRunner().invoke(app, argv).exit_code == 0
+    return str(w / "plan")
+
+
+FAILED_WORK = [
+    Failure("plan: the Cartesian warp's targets out of reach",
+        lambda w: ["plan", str(w / "cartesian.warp.json"), "--out", str(w / "plan")],
+        r"refusing to write .*plan \(use --force to write anyway\)"),
+    Failure("simulate: a forced plan's playback fails",
+        lambda w: ["simulate", forced_cartesian_plan(w), "--test", str(w / "test.nodes.json"),
+                   "--out", str(w / "s.json")],
+        r"the playback failed; the report is complete \(.*s\.json\)", ("s.json",)),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("case", FAILED_WORK, ids=[c.id for c in FAILED_WORK])
+def test_failed_work_is_exit_1_with_its_outputs_whole(
+    case: Failure, workspace: Path, demo_output: Path
+) -> None:
+    """Exit 1: the work ran and failed; its last stderr line says so, and what it writes (a
+    failed playback's report) is written whole, nothing else."""
+    shutil.copy(demo_output / "cartesian.warp.json", workspace)  # a warp whose plan fails
+    argv = case.argv(workspace)
+    before = snapshot(workspace)
+    result = CliRunner().invoke(app, argv)
+    assert result.exit_code == 1, result.stderr
+    last = result.stderr.splitlines()[-1]
+    assert last.startswith(f"tsreg {argv[0]}: error: ") and re.search(case.message, last), last
+    assert "Traceback" not in result.stderr + result.stdout
+    after = snapshot(workspace)
+    assert {k: v for k, v in after.items() if k in before} == before
+    assert sorted(set(after) - set(before)) == sorted(case.written)
+    for name in case.written:
+        assert json.loads((workspace / name).read_text())["verdict"] == "fail"
+
+
+def test_a_test_recording_as_the_training_is_an_input_error(workspace: Path) -> None:
+    """Exit 2, as for any recording that does not hold what its role needs, after the stage that
+    found it out (its progress line before the error), and nothing written."""
+    argv = ["run", str(workspace / "rec"), str(workspace / "rec"), "--out", str(workspace / "o")]
+    before = snapshot(workspace)
+    result = CliRunner().invoke(app, argv)
+    assert result.exit_code == 2, result.stderr
+    assert result.stderr.splitlines()[-1] == (
+        f"tsreg run: error: {workspace / 'rec'}: no demonstration in the training recording "
+        "(no key-frame markers)"
+    )
     assert snapshot(workspace) == before
 
 

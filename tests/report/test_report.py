@@ -8,7 +8,7 @@ from typer.testing import CliRunner
 from tests.goldens import assert_golden_text
 from tests.report.fixtures import write_cloth_run, write_rope_run
 from tsreg_cli.cli import app
-from tsreg_cli.errors import PipelineError
+from tsreg_cli.errors import InputFileError
 from tsreg_cli.pipeline import RunFolder
 from tsreg_cli.report.document import compose_report, figure_names
 from tsreg_cli.report.paper import paper_check
@@ -87,7 +87,7 @@ def test_not_a_run_folder_is_one_line_and_writes_nothing(tmp_path: Path) -> None
     (tmp_path / "empty").mkdir()
     out = tmp_path / "out" / "REPORT.md"
     result = runner.invoke(app, ["report", str(tmp_path / "empty"), "--out", str(out)])
-    assert result.exit_code == 1
+    assert result.exit_code == 2
     assert result.stderr.strip().splitlines() == [
         f"tsreg report: error: {tmp_path / 'empty'}: not a run folder: no summary.json "
         "(run `tsreg run` first)"
@@ -98,7 +98,7 @@ def test_not_a_run_folder_is_one_line_and_writes_nothing(tmp_path: Path) -> None
 def test_missing_warp_names_the_file(runs: Path, tmp_path: Path) -> None:
     broken = write_cloth_run(tmp_path / "broken")
     RunFolder(broken).space("cartesian").warp.unlink()
-    with pytest.raises(PipelineError, match=r"cartesian/warp.json: missing \(cartesian space"):
+    with pytest.raises(InputFileError, match=r"cartesian/warp.json: missing \(cartesian space"):
         RunFolder(broken).load_run()
 
 

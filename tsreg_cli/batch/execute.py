@@ -9,10 +9,11 @@ stops the collection, and the pairs that finished keep their outcomes.
 
 import functools
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import NamedTuple, Protocol
 
 from tsreg_cli.batch.jobs import PairJob
-from tsreg_cli.errors import PipelineError, Terminated, TsregError
+from tsreg_cli.errors import PipelineError, PlaybackFailedError, Terminated, TsregError
 from tsreg_cli.models.run import RunSummary
 
 PairTask = Callable[[PairJob], RunSummary]
@@ -106,3 +107,29 @@ def run_batch(
         outcomes += [_when_stopped(job, future, stop is not None) for job, future in rest]
         return BatchRun(outcomes, type(interrupt))
     return BatchRun(outcomes, None)
+
+
+def batch_failure(outcomes: Sequence[PairOutcome], table: Path) -> TsregError | None:
+    """What failed in a batch that ran to its end, as the error `tsreg batch` ends with (exit 1,
+    one line per kind: pairs that failed, pairs with a space whose playback failed), or None.
+
+    A pair's failure, whatever its cause (its own recordings included), is the batch's failure,
+    not its input's: the other pairs ran and the tables are written.
+    """
+    failed = sum(o.summary is None for o in outcomes)
+    failing = [
+        o.job.name
+        for o in outcomes
+        if o.summary is not None and any(s.verdict == "fail" for s in o.summary.spaces)
+    ]
+    problems = []
+    if failed:
+        problems.append(f"{failed} of {len(outcomes)} pair(s) failed (see {table})")
+    if failing:
+        problems.append(
+            f"{len(failing)} of {len(outcomes)} pair(s) have a space whose playback failed: "
+            f"{', '.join(failing)} (see {table})"
+        )
+    if not problems:
+        return None
+    return (PipelineError if failed else PlaybackFailedError)("\n".join(problems))

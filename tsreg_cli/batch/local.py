@@ -21,7 +21,7 @@ from typing import NamedTuple
 
 from tsreg_cli.batch.execute import FutureLike, PairTask, Submit, WorkerLostError, describe_failure
 from tsreg_cli.batch.jobs import PairJob
-from tsreg_cli.errors import PipelineError, Terminated, raise_terminated
+from tsreg_cli.errors import EXIT_TERMINATED, PipelineError, Terminated, raise_terminated
 from tsreg_cli.models.run import RunSummary
 
 
@@ -46,7 +46,7 @@ def _child(task: PairTask, job: PairJob, send: Connection) -> None:
         signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM})  # a finished pair reports
         send.send(("ok", summary))
     except Terminated:
-        sys.exit(143)
+        sys.exit(EXIT_TERMINATED)
     except BaseException as exc:
         send.send(("error", describe_failure(exc)))
     finally:

@@ -14,7 +14,13 @@ from typing import TYPE_CHECKING, Any, ParamSpec, TypeVar
 
 import typer
 
-from tsreg_cli.errors import Terminated, TsregError, raise_terminated
+from tsreg_cli.errors import (
+    EXIT_FAILED,
+    EXIT_INTERRUPTED,
+    Terminated,
+    TsregError,
+    raise_terminated,
+)
 from tsreg_cli.files.guard import Output, OutputKind, guarded
 
 if TYPE_CHECKING:
@@ -87,29 +93,31 @@ def one_line_warnings(command: str) -> Iterator[None]:
 
 
 def failure_lines(exc: BaseException) -> tuple[list[str], int]:
-    """What an exception that ended a command prints (one line per problem) and its exit code."""
+    """What an exception that ended a command prints (one line per problem) and its exit code
+    (the rule: :data:`tsreg_cli.errors.EXIT_CODES`; a tsreg error's class carries its code)."""
     if isinstance(exc, TsregError):
         return str(exc).splitlines() or [type(exc).__name__], exc.exit_code
     if isinstance(exc, KeyboardInterrupt):
-        return ["interrupted"], 130
+        return ["interrupted"], EXIT_INTERRUPTED
     if isinstance(exc, Terminated):
         return ["terminated (SIGTERM)"], Terminated.exit_code
     if isinstance(exc, MemoryError):
-        return ["out of memory"], 1
+        return ["out of memory"], EXIT_FAILED
     if isinstance(exc, OSError) and exc.filename:
-        return [f"{exc.filename}: {exc.strerror or exc}"], 1
+        return [f"{exc.filename}: {exc.strerror or exc}"], EXIT_FAILED
     if os.environ.get("TSREG_DEBUG") == "1":
         traceback.print_exception(exc, file=sys.stderr)
     hint = "" if os.environ.get("TSREG_DEBUG") == "1" else "; TSREG_DEBUG=1 shows the traceback"
     text = " / ".join(line.strip() for line in str(exc).splitlines() if line.strip())
-    return [f"internal error: {type(exc).__name__}: {text} (please report{hint})"], 1
+    return [f"internal error: {type(exc).__name__}: {text} (please report{hint})"], EXIT_FAILED
 
 
 def reports_errors(
     command: str, *, out: OutputKind = "file", recordings: tuple[str, ...] = ()
 ) -> Callable[[Callable[P, R]], Callable[P, R]]:
     """Run a command with its outputs guarded, and every failure as ``tsreg COMMAND: error:``
-    lines and an exit code (2 for bad input files and conflicting options, 1 otherwise).
+    lines and the exit code of :data:`tsreg_cli.errors.EXIT_CODES` (2: what it was given
+    cannot be used; 1: the work failed; 130 / 143: interrupted / terminated).
 
     out : what ``--out`` is: a file, a folder replaced whole, or a collection written into.
     recordings : parameters naming recordings, inside which nothing may be written.

@@ -273,7 +273,7 @@ def build_params(values: "Mapping[str, Any]") -> "RegistrationParams":
     """Validated RegistrationParams from command-line values (bad values -> one-line error)."""
     from pydantic import ValidationError
 
-    from tsreg_cli.errors import InputFileError
+    from tsreg_cli.errors import UsageError
     from tsreg_cli.models.registration import RegistrationParams
     from tsreg_cli.models.tangent import TangentScaling
 
@@ -303,7 +303,7 @@ def build_params(values: "Mapping[str, Any]") -> "RegistrationParams":
             f"--{'-'.join(str(p) for p in e['loc']).replace('_', '-')}: {e['msg']}"
             for e in err.errors(include_url=False)
         )
-        raise InputFileError(f"bad registration option: {problems}") from None
+        raise UsageError(f"bad registration option: {problems}") from None
 
 
 def registration_options(command: Callable[..., None]) -> Callable[..., None]:

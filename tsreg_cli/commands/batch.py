@@ -40,13 +40,17 @@ def batch(
         bool, typer.Option("--report", help="also write OUT/REPORT.md over the pairs that ran")
     ] = False,
 ) -> None:
-    """Run every pair of MANIFEST; one failing pair is reported and does not stop the others."""
+    """Run every pair of MANIFEST; one failing pair is reported and does not stop the others.
+
+    Exit 0 when every pair ran and every space of every pair passed; 1 when a pair failed (for
+    any reason: its own recordings, a stage) or any space's playback failed, the tables written
+    all the same; 2 when the manifest, a config or cell it names, or the options cannot be used.
+    """
     import os
 
     from tsreg_cli.batch import jobs as job_module
-    from tsreg_cli.batch.execute import run_batch
+    from tsreg_cli.batch.execute import batch_failure, run_batch
     from tsreg_cli.batch.tables import csv_text, markdown_text
-    from tsreg_cli.errors import PipelineError
     from tsreg_cli.fileio import load_model, write_text
     from tsreg_cli.models.batch import BatchManifest
 
@@ -95,9 +99,9 @@ def batch(
         files = render_report(runs, "REPORT.md", True, [job.cell.tolerances for job in ran])
         for name, data in reversed(files.items()):
             write_bytes(out / name, data)
-    failed = len(outcomes) - len(ran)
-    if failed:
-        raise PipelineError(f"{failed} of {len(outcomes)} pair(s) failed (see {out / 'batch.md'})")
+    failure = batch_failure(outcomes, out / "batch.md")
+    if failure is not None:
+        raise failure
 
 
 def register(app: typer.Typer) -> None:

@@ -133,9 +133,10 @@ def run(
     """Extract, warp, plan and play back TRAIN -> TEST; every intermediate file stays in OUT.
 
     Exit 0 when every requested space's playback passes, 1 when one fails (the run folder is
-    complete all the same) or a stage fails, 2 for an unreadable or invalid input or options.
+    complete all the same) or a stage fails, 2 for a missing, unreadable or invalid input
+    (a recording included) or options (`tsreg --help` lists every exit code).
     """
-    from tsreg_cli.errors import UsageError
+    from tsreg_cli.errors import PlaybackFailedError, UsageError
     from tsreg_cli.fileio import load_model
     from tsreg_cli.models.cell import Cell
     from tsreg_cli.models.extract_config import ExtractConfig
@@ -190,8 +191,12 @@ def run(
             f"{', '.join(s.programs)}{forced}"
         )
     info(f"-> {RunFolder(out).summary}")
-    if any(s.verdict == "fail" for s in summary.spaces):
-        raise typer.Exit(1)
+    failed = [s.space for s in summary.spaces if s.verdict == "fail"]
+    if failed:
+        raise PlaybackFailedError(
+            f"the playback of the {' and the '.join(failed)} space failed; the run folder is "
+            f"complete ({RunFolder(out).summary})"
+        )
 
 
 def register(app: typer.Typer) -> None:

@@ -30,7 +30,7 @@ def sample(
     """
     import yaml
 
-    from tsreg_cli.errors import SampleError
+    from tsreg_cli.errors import UsageError
     from tsreg_cli.fileio import atomic_entry, dump_model, write_text
     from tsreg_cli.sample import CONFIGS, SAMPLES, write_sample
 
@@ -38,7 +38,7 @@ def sample(
     unknown = sorted(set(only or []) - {f"{s.group}/{s.name}" for s in SAMPLES})
     if unknown:
         known = ", ".join(f"{s.group}/{s.name}" for s in SAMPLES)
-        raise SampleError(f"--only: unknown recording(s) {unknown}; known: {known}")
+        raise UsageError(f"--only: unknown recording(s) {unknown}; known: {known}")
     for group in sorted({s.group for s in chosen}):
         config = CONFIGS[group].model_dump(mode="json", exclude_defaults=True)
         write_text(out / group / "extract.yaml", yaml.safe_dump(config, sort_keys=False))

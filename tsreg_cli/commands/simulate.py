@@ -30,7 +30,7 @@ def simulate(
     """Parse the programs named in PLAN_DIR/manifest.json and play them back; exit 1 on fail."""
     from tsreg_cli.fileio import check_writable, load_model, save_model
     from tsreg_cli.models import Cell, NodeSet
-    from tsreg_cli.plan.folder import MANIFEST, check_cell, plan_goal, read_plan
+    from tsreg_cli.plan.folder import MANIFEST, check_cell, check_test, plan_goal, read_plan
     from tsreg_cli.plan.gate import describe
     from tsreg_cli.simulate.playback import play_back
 
@@ -38,6 +38,7 @@ def simulate(
     cell_model = load_model(cell, Cell) if cell is not None else Cell()
     check_cell(manifest, cell_model, plan_dir / MANIFEST)
     start = load_model(test, NodeSet)
+    check_test(manifest, start, test)
     goal = plan_goal(manifest)
     with progress_bar("playing back", 1) as progress:
         playback = play_back(programs, cell_model, start, goal, progress=progress)
@@ -72,7 +73,9 @@ def simulate(
             info(f"note: the plan was written with --force despite: {problem}")
     info(f"-> {out}")
     if report.verdict == "fail":
-        raise typer.Exit(1)
+        from tsreg_cli.errors import PlaybackFailedError
+
+        raise PlaybackFailedError(f"the playback failed; the report is complete ({out})")
 
 
 def clearance_line(report: "PlaybackReport") -> str:

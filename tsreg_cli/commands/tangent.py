@@ -25,7 +25,7 @@ def tangent(
     angle_scale: AngleScaleOpt = 1.0,
 ) -> None:
     """Write each node's angle (table plane, from +x, unwrapped) and what integrates it back."""
-    from tsreg_cli.errors import TangentError
+    from tsreg_cli.errors import UsageError
     from tsreg_cli.fileio import load_model, save_model
     from tsreg_cli.models import NodeSet, TangentScaling
     from tsreg_cli.tangent import tangent_set
@@ -34,7 +34,9 @@ def tangent(
     scaling = option_model(TangentScaling, index_scale=index_scale, angle_scale=angle_scale)
     state = load_model(nodes, NodeSet)
     if rule == "pinned" and not state.pinned:
-        raise TangentError(f"--anchor pinned: {nodes} has no pinned nodes")
+        raise UsageError(f"--anchor pinned: {nodes} has no pinned nodes")
+    if isinstance(rule, int) and not 0 <= rule < len(state.nodes):
+        raise UsageError(f"--anchor {rule}: {nodes} has nodes 0 to {len(state.nodes) - 1}")
     node = rule if isinstance(rule, int) else (state.pinned[0] if state.pinned else 0)
     result = tangent_set(state, node, scaling)
     save_model(out, result)

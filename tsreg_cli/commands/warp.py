@@ -107,6 +107,10 @@ def warp(
             f"--anchor {anchor} applies to tangent space only, and the warp is in cartesian "
             "space (the fitted map moves every node)"
         )
+    elif isinstance(rule, int) and not 0 <= rule < len(test_state.nodes):
+        problems.append(f"--anchor {rule}: {test} has nodes 0 to {len(test_state.nodes) - 1}")
+    elif rule == "pinned" and not test_state.pinned:
+        problems.append(f"--anchor pinned: {test} has no pinned nodes")
     if observed and len(observed) >= len(demonstration.steps):
         problems.append(
             f"--observed given {len(observed)} time(s), but {demo} has "

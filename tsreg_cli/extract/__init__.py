@@ -17,7 +17,7 @@ from tsreg_cli.extract.inspect import Inspection, inspect_recording
 from tsreg_cli.extract.pipeline import Extraction, extract
 from tsreg_cli.extract.plot import StateView, overlay_png
 from tsreg_cli.extract.points import Seeing, object_points, tracking_points
-from tsreg_cli.extract.reader import Recording, open_recording
+from tsreg_cli.extract.reader import Recording, check_recording_path, open_recording
 from tsreg_cli.extract.source import Frame, Images, Mark, read_frames
 from tsreg_cli.extract.state import Previous, state_nodes
 from tsreg_cli.extract.track import Tracker, restart_tracker, track_frame
@@ -39,6 +39,7 @@ __all__ = [
     "StateView",
     "Tracker",
     "assemble",
+    "check_recording_path",
     "extract",
     "inspect_recording",
     "object_points",

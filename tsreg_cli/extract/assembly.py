@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 from tsreg_cli.arrays import FloatArray
-from tsreg_cli.errors import ExtractError
+from tsreg_cli.errors import RecordingError
 from tsreg_cli.extract.arms import Arms
 from tsreg_cli.extract.geometry import wpr_deg
 from tsreg_cli.extract.markers import KeyMark, parse
@@ -38,7 +38,7 @@ def assemble(
     """The node sets and, if there are key frames, the demonstration.
 
     ``states`` are the nodes of the ``state`` markers among ``marks``, in order. A bad marker
-    sequence or a key frame with no pose or gripper message before it is an ExtractError that
+    sequence or a key frame with no pose or gripper message before it is an RecordingError that
     starts with ``where`` (the recording).
     """
     state_marks, steps = parse([m.marker for m in marks], f"{where}: {topics.marker}")
@@ -67,9 +67,9 @@ def _key_frame(mark: KeyMark, arms: Arms, topics: Topics, where: str) -> KeyFram
     state = arms.of(mark.arm)
     at = f"at or before {mark.stamp_ns * 1e-9:.3f} s"
     if state.pose is None:
-        raise ExtractError(f"{where}: no {getattr(topics, f'{mark.arm}_pose')} message {at}")
+        raise RecordingError(f"{where}: no {getattr(topics, f'{mark.arm}_pose')} message {at}")
     if state.closed is None:
-        raise ExtractError(f"{where}: no {getattr(topics, f'{mark.arm}_gripper')} message {at}")
+        raise RecordingError(f"{where}: no {getattr(topics, f'{mark.arm}_gripper')} message {at}")
     return KeyFrame(
         arm=mark.arm,
         label=mark.label,

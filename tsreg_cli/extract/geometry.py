@@ -9,7 +9,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from tsreg_cli.arrays import FloatArray
-from tsreg_cli.errors import ExtractError
+from tsreg_cli.errors import RecordingError
 
 DISTORTION_MODELS = {"plumb_bob": (4, 5), "rational_polynomial": (8,)}  # model -> sizes of D
 _UNDISTORT_STEPS = 40  # fixed-point iterations; converges to < 1e-9 px on real lenses
@@ -45,15 +45,15 @@ def intrinsics(msg: Any, where: str, rectified: bool = False) -> Intrinsics:
     try:
         width, height = int(msg.width), int(msg.height)
     except (AttributeError, TypeError, ValueError):
-        raise ExtractError(f"{where}: camera info without width and height") from None
+        raise RecordingError(f"{where}: camera info without width and height") from None
     if rectified:
         p = _values(msg, "p", "P")
         if p.size != 12 or not np.all(np.isfinite(p)) or p[0] <= 0 or p[5] <= 0:
-            raise ExtractError(f"{where}: projection P must be 12 finite numbers with fx, fy > 0")
+            raise RecordingError(f"{where}: projection P must be 12 finite numbers with fx, fy > 0")
         return Intrinsics(width, height, p[0], p[5], p[2], p[6])
     k = _values(msg, "k", "K")
     if k.size != 9 or not np.all(np.isfinite(k)) or k[0] <= 0 or k[4] <= 0:
-        raise ExtractError(f"{where}: camera matrix K must be 9 finite numbers with fx, fy > 0")
+        raise RecordingError(f"{where}: camera matrix K must be 9 finite numbers with fx, fy > 0")
     distortion = _distortion(msg, where)
     return Intrinsics(width, height, k[0], k[4], k[2], k[5], distortion)
 
@@ -61,7 +61,7 @@ def intrinsics(msg: Any, where: str, rectified: bool = False) -> Intrinsics:
 def _distortion(msg: Any, where: str) -> tuple[float, ...]:
     d = _values(msg, "d", "D")
     if not np.all(np.isfinite(d)):
-        raise ExtractError(f"{where}: distortion D has values that are not finite")
+        raise RecordingError(f"{where}: distortion D has values that are not finite")
     if not np.any(d):
         return ()
     model = str(getattr(msg, "distortion_model", "") or "")
@@ -69,7 +69,7 @@ def _distortion(msg: Any, where: str) -> tuple[float, ...]:
     if sizes is None or d.size not in sizes:
         expected = ", ".join(f"{m} ({' or '.join(map(str, s))} values)"
                              for m, s in DISTORTION_MODELS.items())  # fmt: skip
-        raise ExtractError(
+        raise RecordingError(
             f"{where}: distortion model {model!r} with {d.size} values in D is not supported; "
             f"expected {expected}, or an all-zero D (rectified images)"
         )
@@ -80,7 +80,7 @@ def _distortion(msg: Any, where: str) -> tuple[float, ...]:
 
 def check_image_size(cam: Intrinsics, width: int, height: int, where: str) -> None:
     if (cam.width, cam.height) != (width, height):
-        raise ExtractError(
+        raise RecordingError(
             f"{where}: image is {width} x {height} but the camera info says "
             f"{cam.width} x {cam.height}"
         )
@@ -171,7 +171,7 @@ def world_from(frame: str, edges: Mapping[str, tuple[str, FloatArray]], where: s
     while current != "world":
         if current not in edges or current in seen:
             known = ", ".join(sorted(f"{p}->{c}" for c, (p, _) in edges.items())) or "none"
-            raise ExtractError(
+            raise RecordingError(
                 f"{where}: no transform chain from 'world' to {frame!r} (have: {known})"
             )
         seen.add(current)

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from tsreg_cli.errors import ExtractError
+from tsreg_cli.errors import RecordingError
 
 COLOUR = {"rgb8": (3, False), "bgr8": (3, True), "rgba8": (4, False), "bgra8": (4, True),
           "mono8": (1, False)}  # fmt: skip  # encoding -> channels, stored blue first
@@ -50,11 +50,11 @@ def _pixels(msg: Any, dtype: np.dtype[Any], channels: int, where: str, stride: i
     row = width * channels * dtype.itemsize
     data = np.frombuffer(memoryview(msg.data), dtype=np.uint8)
     if height <= 0 or width <= 0:
-        raise ExtractError(f"{where}: image is {width} x {height} pixels")
+        raise RecordingError(f"{where}: image is {width} x {height} pixels")
     if step < row:
-        raise ExtractError(f"{where}: row step {step} bytes is less than width x pixel = {row}")
+        raise RecordingError(f"{where}: row step {step} bytes is less than width x pixel = {row}")
     if data.size < height * step:
-        raise ExtractError(
+        raise RecordingError(
             f"{where}: {data.size} bytes of data, expected height x step = {height * step}"
         )
     big = int(msg.is_bigendian if hasattr(msg, "is_bigendian") else 0)
@@ -70,7 +70,7 @@ def decode_colour(msg: Any, where: str, stride: int = 1) -> NDArray[np.uint8]:
         return _compressed_colour(msg, where)[::stride, ::stride]
     encoding = str(msg.encoding)
     if encoding not in COLOUR:
-        raise ExtractError(
+        raise RecordingError(
             f"{where}: unknown colour encoding {encoding!r}, expected one of {sorted(COLOUR)}"
         )
     channels, blue_first = COLOUR[encoding]
@@ -87,7 +87,7 @@ def decode_depth(msg: Any, where: str, stride: int = 1) -> NDArray[np.float32]:
     else:
         encoding = str(msg.encoding)
         if encoding not in DEPTH:
-            raise ExtractError(
+            raise RecordingError(
                 f"{where}: unknown depth encoding {encoding!r}, expected one of {sorted(DEPTH)}"
             )
         dtype, to_m = DEPTH[encoding]
@@ -115,19 +115,19 @@ def _open(data: bytes, where: str, load: bool = True) -> Any:
         if load:
             image.load()
     except (UnidentifiedImageError, OSError, ValueError) as exc:
-        raise ExtractError(f"{where}: cannot decode the compressed image: {exc}") from None
+        raise RecordingError(f"{where}: cannot decode the compressed image: {exc}") from None
     return image
 
 
 def _compressed_colour(msg: Any, where: str) -> NDArray[np.uint8]:
     fmt = str(msg.format)
     if "compressedDepth" in fmt:
-        raise ExtractError(f"{where}: format {fmt!r} is a depth image, expected a colour one")
+        raise RecordingError(f"{where}: format {fmt!r} is a depth image, expected a colour one")
     image = _open(bytes(msg.data), where)
     if image.mode == "L":
         return np.asarray(image, dtype=np.uint8)
     if image.mode not in {"RGB", "RGBA", "P", "CMYK", "YCbCr"}:
-        raise ExtractError(
+        raise RecordingError(
             f"{where}: compressed colour image of mode {image.mode!r}, expected 8-bit colour "
             "or grey (format " + repr(fmt) + ")"
         )
@@ -141,17 +141,17 @@ def _compressed_depth(msg: Any, where: str) -> NDArray[np.float32]:
     quant = (0.0, 0.0)
     if "compressedDepth" in fmt:
         if "rvl" in fmt:
-            raise ExtractError(
+            raise RecordingError(
                 f"{where}: format {fmt!r}: RVL depth is not supported; record compressedDepth "
                 "with png"
             )
         if len(data) <= _DEPTH_HEADER.size:
-            raise ExtractError(f"{where}: compressedDepth message of {len(data)} bytes")
+            raise RecordingError(f"{where}: compressedDepth message of {len(data)} bytes")
         _, a, b = _DEPTH_HEADER.unpack_from(data)
         quant, data = (a, b), data[_DEPTH_HEADER.size :]
     image = _open(data, where)
     if image.mode not in {"I;16", "I;16B", "I"}:
-        raise ExtractError(
+        raise RecordingError(
             f"{where}: depth image of mode {image.mode!r} (format {fmt!r}), expected 16-bit grey"
         )
     raw = np.asarray(image).astype(np.float32)

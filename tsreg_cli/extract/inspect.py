@@ -11,7 +11,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from tsreg_cli.errors import ExtractError
+from tsreg_cli.errors import ExtractError, RecordingError
 from tsreg_cli.extract.geometry import intrinsics, transforms
 from tsreg_cli.extract.images import (
     COLOUR,
@@ -122,7 +122,7 @@ def _edges(rec: Recording, raw: RawMessage, msg: Any) -> dict[str, str]:
     try:
         return {child: parent for child, (parent, _) in transforms(msg).items()}
     except (ValueError, AttributeError) as exc:
-        raise ExtractError(f"{rec.path}: {raw.topic}: {exc}") from None
+        raise RecordingError(f"{rec.path}: {raw.topic}: {exc}") from None
 
 
 def _role(msg: Any) -> str:

@@ -6,7 +6,7 @@ executed step, for closed-loop runs).
 
 from dataclasses import dataclass
 
-from tsreg_cli.errors import ExtractError
+from tsreg_cli.errors import RecordingError
 from tsreg_cli.extract.arms import ARMS
 
 LABELS = ("approach", "grasp", "lift", "place", "release", "retreat")
@@ -50,7 +50,7 @@ def parse(markers: list[Marker], where: str) -> tuple[list[int], list[StepMarks]
         states.append(m.stamp_ns)
         current = []
     if empty and (steps or current):
-        raise ExtractError(
+        raise RecordingError(
             f"{empty[0]}: no key frames since the previous state marker, a step needs some"
         )
     _check_complete(where, states, current, steps)
@@ -61,14 +61,14 @@ def _key_mark(stamp_ns: int, text: str, at: str, after_state: bool, step: list[K
     """The key frame ``text`` (``<arm>/<label>``) marked at ``at``, checked against its step."""
     arm, _, label = text.partition("/")
     if arm not in ARMS or label not in LABELS:
-        raise ExtractError(
+        raise RecordingError(
             f"{at}: expected 'state' or '<arm>/<label>' with arm in {ARMS}, label in {LABELS}"
         )
     if not after_state:
-        raise ExtractError(f"{at}: key frame before the first state marker")
+        raise RecordingError(f"{at}: key frame before the first state marker")
     done = [k.label for k in step if k.arm == arm]
     if label in done or (done and LABELS.index(label) < LABELS.index(done[-1])):
-        raise ExtractError(
+        raise RecordingError(
             f"{at}: out of order for the {arm} arm after {done}, expected order {LABELS}"
         )
     return KeyMark(stamp_ns, arm, label)
@@ -78,14 +78,16 @@ def _check_complete(
     where: str, states: list[int], left_over: list[KeyMark], steps: list[StepMarks]
 ) -> None:
     if left_over:
-        raise ExtractError(
+        raise RecordingError(
             f"{where}: {len(left_over)} key frame markers after the last state marker: the step "
             "has no after state"
         )
     if not states:
-        raise ExtractError(f"{where}: no 'state' marker, so no object state to extract")
+        raise RecordingError(f"{where}: no 'state' marker, so no object state to extract")
     for number, step in enumerate(steps, start=1):
         for arm in ARMS:
             labels = [k.label for k in step.keys if k.arm == arm]
             if labels and "grasp" not in labels:
-                raise ExtractError(f"{where}: step {number}: the {arm} arm has no grasp key frame")
+                raise RecordingError(
+                    f"{where}: step {number}: the {arm} arm has no grasp key frame"
+                )

@@ -18,7 +18,7 @@ from typing import NamedTuple, TypeVar
 import numpy as np
 
 from tsreg_cli.arrays import FloatArray
-from tsreg_cli.errors import ExtractError
+from tsreg_cli.errors import RecordingError
 from tsreg_cli.extract.assembly import StateNodes, assemble
 from tsreg_cli.extract.cloud import voxel_means
 from tsreg_cli.extract.plot import StateView, state_view
@@ -114,7 +114,7 @@ def _state_frames(setup: _Setup, gathered: _Gathered, mark: Mark) -> list[Frame]
     cameras = setup.cfg.topics.cameras
     for frame, cam in zip(gathered.last, cameras, strict=True):
         if frame is None:
-            raise ExtractError(
+            raise RecordingError(
                 f"{setup.where}: state marker at {mark.marker.stamp_ns * 1e-9:.3f} s has no "
                 f"colour frame on {cam.colour} before it"
             )

@@ -9,7 +9,7 @@ from typing import NamedTuple
 import numpy as np
 
 from tsreg_cli.arrays import FloatArray, IntArray
-from tsreg_cli.errors import ExtractError
+from tsreg_cli.errors import RecordingError
 from tsreg_cli.extract.cloud import back_project, in_region, voxel_means
 from tsreg_cli.extract.curve import boundary
 from tsreg_cli.extract.segment import colour_mask
@@ -51,7 +51,7 @@ class Cloud(NamedTuple):
 def check_colour(images: Images, seeing: Seeing, where: str) -> None:
     """A grey (mono8) image can only be thresholded by value: say so if the config asks more."""
     if images.colour.ndim == 2 and seeing.colour.saturation_min > 0:
-        raise ExtractError(
+        raise RecordingError(
             f"{where}: the colour image is grey (mono8) and has no hue: set colour."
             "saturation_min: 0 and select the object by colour.value_min / value_max"
         )

@@ -12,7 +12,7 @@ from pathlib import Path
 from types import SimpleNamespace
 from typing import Any, Protocol
 
-from tsreg_cli.errors import ExtractError
+from tsreg_cli.errors import RecordingError
 
 
 @dataclass(frozen=True)
@@ -47,14 +47,14 @@ class _RosRecording:
             for conn, stamp, data in self._reader.messages(connections=conns):
                 yield RawMessage(conn.topic, int(stamp), (data, conn.msgtype))
         except Exception as exc:  # rosbags raises many types on damaged data
-            raise ExtractError(f"{self.path}: cannot read messages: {_why(exc)}") from None
+            raise RecordingError(f"{self.path}: cannot read messages: {_why(exc)}") from None
 
     def decode(self, raw: RawMessage) -> Any:
         data, msgtype = raw.payload
         try:
             return self._reader.deserialize(data, msgtype)
         except Exception as exc:
-            raise ExtractError(
+            raise RecordingError(
                 f"{self.path}: cannot decode a {msgtype} message on {raw.topic}: {_why(exc)}"
             ) from None
 
@@ -91,13 +91,13 @@ class _JsonMcapRecording:
             for _, channel, message in self._reader.iter_messages(topics=topics):
                 yield RawMessage(channel.topic, int(message.log_time), message.data)
         except Exception as exc:
-            raise ExtractError(f"{self.path}: cannot read messages: {_why(exc)}") from None
+            raise RecordingError(f"{self.path}: cannot read messages: {_why(exc)}") from None
 
     def decode(self, raw: RawMessage) -> Any:
         try:
             data = json.loads(raw.payload)
         except ValueError as exc:
-            raise ExtractError(f"{self.path}: {raw.topic}: not JSON: {exc}") from None
+            raise RecordingError(f"{self.path}: {raw.topic}: not JSON: {exc}") from None
         if (
             isinstance(data, dict)
             and isinstance(data.get("data"), str)
@@ -134,36 +134,37 @@ def _mcap_profile(path: Path) -> str:
 RECORDING_KINDS = "a ROS 1 .bag, a ROS 2 bag folder (with metadata.yaml) or an .mcap file"
 
 
-def _check_path(path: Path) -> None:
-    """Refuse, in one line, what cannot be a recording before a reader library sees it."""
+def check_recording_path(path: Path) -> None:
+    """Refuse, in one line, what cannot be a recording before a reader library sees it (cheap:
+    `run` checks every recording so before its first stage)."""
     try:
         exists, is_dir, is_file = path.exists(), path.is_dir(), path.is_file()
     except OSError as exc:  # e.g. a name longer than the file system allows
-        raise ExtractError(f"{path}: cannot be opened: {exc.strerror or exc}") from None
+        raise RecordingError(f"{path}: cannot be opened: {exc.strerror or exc}") from None
     if not exists:
-        raise ExtractError(f"{path}: no such recording")
+        raise RecordingError(f"{path}: no such recording")
     if is_dir:
         if not (path / "metadata.yaml").is_file():
             what = (
                 "an empty folder" if not any(path.iterdir()) else "a folder without metadata.yaml"
             )
-            raise ExtractError(f"{path}: {what}, not a ROS 2 bag; expected {RECORDING_KINDS}")
+            raise RecordingError(f"{path}: {what}, not a ROS 2 bag; expected {RECORDING_KINDS}")
         return
     if is_file and path.suffix == ".db3":
-        raise ExtractError(f"{path}: a .db3 file alone is not a ROS 2 bag: give its folder")
+        raise RecordingError(f"{path}: a .db3 file alone is not a ROS 2 bag: give its folder")
     if not is_file or path.suffix not in {".bag", ".mcap"}:
-        raise ExtractError(f"{path}: not a recording; expected {RECORDING_KINDS}")
+        raise RecordingError(f"{path}: not a recording; expected {RECORDING_KINDS}")
 
 
 @contextmanager
 def open_recording(path: Path) -> Iterator[Recording]:
-    """Open any supported recording; every failure is one :class:`ExtractError` line."""
-    _check_path(path)
+    """Open any supported recording; every failure is one :class:`RecordingError` line."""
+    check_recording_path(path)
     if path.suffix == ".mcap":
         try:
             profile = _mcap_profile(path)
         except Exception as exc:
-            raise ExtractError(f"{path}: not a readable MCAP file: {_why(exc)}") from None
+            raise RecordingError(f"{path}: not a readable MCAP file: {_why(exc)}") from None
         if profile not in {"ros1", "ros2"}:
             from mcap.reader import make_reader
 
@@ -171,7 +172,7 @@ def open_recording(path: Path) -> Iterator[Recording]:
                 try:
                     recording = _JsonMcapRecording(path, make_reader(stream))
                 except Exception as exc:
-                    raise ExtractError(f"{path}: not a readable MCAP file: {_why(exc)}") from None
+                    raise RecordingError(f"{path}: not a readable MCAP file: {_why(exc)}") from None
                 yield recording
             return
     from rosbags.highlevel import AnyReader
@@ -181,7 +182,7 @@ def open_recording(path: Path) -> Iterator[Recording]:
         reader = AnyReader([path], default_typestore=get_typestore(Stores.ROS2_HUMBLE))
         reader.open()
     except Exception as exc:  # rosbags raises many types on damaged files
-        raise ExtractError(f"{path}: not a readable recording: {_why(exc)}") from None
+        raise RecordingError(f"{path}: not a readable recording: {_why(exc)}") from None
     try:
         yield _RosRecording(path, reader)
     finally:

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tsreg_cli.arrays import FloatArray
-from tsreg_cli.errors import ExtractError
+from tsreg_cli.errors import RecordingError
 from tsreg_cli.extract.arms import Arms, pose_of
 from tsreg_cli.extract.geometry import (
     Intrinsics,
@@ -131,7 +131,7 @@ def read_frames(
 ) -> Iterator[Frame | Mark]:
     """Every camera's colour frames and the markers of ``rec``, in the order they were logged.
 
-    Raises :class:`ExtractError` if a needed topic is missing or of another type.
+    Raises :class:`RecordingError` if a needed topic is missing or of another type.
     """
     source = _Source(rec, topics, tolerance_ms, stamps)
     roles = _roles(source)
@@ -164,7 +164,7 @@ def _roles(source: _Source) -> dict[str, _Role]:
     found = {topic: _Role(kind) for topic, kind in optional.items()
              if _check_topic(source, topic, kind, required=False)}  # fmt: skip
     if t.tf_static not in found and t.tf not in found:
-        raise ExtractError(
+        raise RecordingError(
             f"{source.where}: neither {t.tf_static} (tf_static) nor {t.tf} (tf) is in the "
             f"recording, so the camera pose is unknown; it has: {_listing(present)}"
         )
@@ -180,7 +180,7 @@ def _check_topic(source: _Source, topic: str, kind: str, *, required: bool) -> b
     present = source.rec.topics
     if topic not in present:
         if required:
-            raise ExtractError(
+            raise RecordingError(
                 f"{source.where}: topic {topic} ({kind}) is not in the recording; it has: "
                 f"{_listing(present)}"
             )
@@ -188,7 +188,7 @@ def _check_topic(source: _Source, topic: str, kind: str, *, required: bool) -> b
     allowed = TYPES[kind.removeprefix("left_").removeprefix("right_").removesuffix("_static")]
     msgtype = present[topic]
     if "/msg/" in msgtype and msgtype not in allowed:  # non-ROS (JSON) schemas are not checked
-        raise ExtractError(
+        raise RecordingError(
             f"{source.where}: topic {topic} ({kind}) is a {msgtype}, expected "
             f"{' or '.join(sorted(a for a in allowed if '/msg/' in a))}"
         )
@@ -217,7 +217,7 @@ def _take(
 def _decoded(source: _Source, raw: RawMessage, needs: str) -> Any:
     msg = source.rec.decode(raw)
     if not hasattr(msg, needs):
-        raise ExtractError(
+        raise RecordingError(
             f"{source.where}: {raw.topic}: message logged at {raw.stamp_ns * 1e-9:.3f} s has no "
             f"field {needs!r}"
         )
@@ -231,7 +231,7 @@ def _image(source: _Source, raw: RawMessage) -> _Image:
     msg = source.rec.decode(raw)
     time_ns = header_stamp(msg)
     if time_ns <= 0:
-        raise ExtractError(
+        raise RecordingError(
             f"{source.where}: {raw.topic}: the image logged at {raw.stamp_ns * 1e-9:.3f} s has "
             "no header stamp; pair by log time instead (sync_stamps: log)"
         )
@@ -251,7 +251,7 @@ def _with_transforms(source: _Source, sensors: Sensors, role: _Role, raw: RawMes
     try:
         new = transforms(source.rec.decode(raw))
     except (ValueError, AttributeError) as exc:
-        raise ExtractError(f"{source.where}: {raw.topic}: {exc}") from None
+        raise RecordingError(f"{source.where}: {raw.topic}: {exc}") from None
     if role.kind == "tf_static":
         return sensors._replace(static={**(sensors.static or {}), **new})
     return sensors._replace(dynamic={**(sensors.dynamic or {}), **new})
@@ -265,7 +265,7 @@ def _arm_update(source: _Source, arms: Arms, kind: str, raw: RawMessage) -> Arms
         try:
             state = state._replace(pose=pose_of(_decoded(source, raw, "pose")))
         except ValueError as exc:
-            raise ExtractError(f"{where}: {exc}") from None
+            raise RecordingError(f"{where}: {exc}") from None
     else:
         state = state._replace(closed=bool(_decoded(source, raw, "data").data))
     return arms._replace(**{arm: state})
@@ -292,7 +292,7 @@ def _decode(source: _Source, frame: _RawFrame, stride: int) -> Images:
     cam = source.topics.cameras[frame.camera]
     where, at = source.where, frame_label(frame.colour.time_ns)
     if frame.depth is None:
-        raise ExtractError(
+        raise RecordingError(
             f"{where}: no depth image on {cam.depth} within {source.tolerance_ms} ms of the "
             f"colour {at}"
         )
@@ -305,10 +305,10 @@ def _decode(source: _Source, frame: _RawFrame, stride: int) -> Images:
         colour = decode_colour(colour_msg, f"{where}: {cam.colour}: {at}", stride)
         depth = decode_depth(depth_msg, f"{where}: {cam.depth}: {at}", stride)
     except (AttributeError, TypeError) as exc:
-        raise ExtractError(f"{where}: {cam.colour} / {cam.depth}: {at}: not an image: {exc}"
+        raise RecordingError(f"{where}: {cam.colour} / {cam.depth}: {at}: not an image: {exc}"
                            ) from None  # fmt: skip
     if not np.any(np.isfinite(depth)):
-        raise ExtractError(f"{where}: {cam.depth}: {at}: no depth readings (all zero or NaN)")
+        raise RecordingError(f"{where}: {cam.depth}: {at}: no depth readings (all zero or NaN)")
     return Images(colour, depth, stride, camera, world_from_camera)
 
 
@@ -318,12 +318,12 @@ def _camera(source: _Source, frame: _RawFrame, colour_msg: Any) -> tuple[Intrins
     camera = sensors.cameras[frame.camera]
     at = frame_label(frame.colour.time_ns)
     if camera is None:
-        raise ExtractError(f"{where}: no camera info on {cam.camera_info} before the {at}")
+        raise RecordingError(f"{where}: no camera info on {cam.camera_info} before the {at}")
     if sensors.static is None and sensors.dynamic is None:
-        raise ExtractError(f"{where}: no transforms on {t.tf_static} or {t.tf} before the {at}")
+        raise RecordingError(f"{where}: no transforms on {t.tf_static} or {t.tf} before the {at}")
     name = cam.frame_id or frame_id(colour_msg)
     if not name:
-        raise ExtractError(
+        raise RecordingError(
             f"{where}: {cam.colour}: {at}: the image has no header.frame_id; name the camera's "
             "frame in the config (topics.cameras[*].frame_id)"
         )

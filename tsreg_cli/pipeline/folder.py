@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple, TypeVar
 
-from tsreg_cli.errors import PipelineError
+from tsreg_cli.errors import InputFileError
 from tsreg_cli.fileio import load_model, save_model, write_bytes, write_text
 from tsreg_cli.models.base import TsregModel
 from tsreg_cli.models.nodes import Demonstration, NodeSet
@@ -279,7 +279,7 @@ class RunFolder:
         spaces = {s: self.space(s) for s in SPACE_ORDER if self.space(s).report.is_file()}
         if not spaces:
             reports = " nor ".join(str(self.space(s).report) for s in SPACE_ORDER)
-            raise PipelineError(f"{self.root}: neither {reports} exists; run `tsreg simulate`")
+            raise InputFileError(f"{self.root}: neither {reports} exists; run `tsreg simulate`")
         return RunFiles(
             load_model(self.train.demonstration, Demonstration),
             load_model(self.test_state, NodeSet),
@@ -290,11 +290,11 @@ class RunFolder:
 
     def load_run(self) -> RunData:
         """The summary, each of its spaces' warp and, when present, playback report, manifest
-        and the training; a missing folder, summary or warp is a PipelineError."""
+        and the training; a missing folder, summary or warp is an InputFileError (exit 2)."""
         if not self.root.is_dir():
-            raise PipelineError(f"{self.root}: not a run folder (no such directory)")
+            raise InputFileError(f"{self.root}: not a run folder (no such directory)")
         if not self.summary.is_file():
-            raise PipelineError(
+            raise InputFileError(
                 f"{self.root}: not a run folder: no {self.summary.name} (run `tsreg run` first)"
             )
         summary = self.load_summary()
@@ -312,7 +312,7 @@ class RunFolder:
     def _space_run(self, entry: SpaceSummary) -> SpaceRun:
         folder = self.space(entry.space)
         if not folder.warp.is_file():
-            raise PipelineError(f"{folder.warp}: missing ({entry.space} space of {self.summary})")
+            raise InputFileError(f"{folder.warp}: missing ({entry.space} space of {self.summary})")
         return SpaceRun(
             summary=entry,
             warp=load_model(folder.warp, Warp),

@@ -18,8 +18,8 @@ from contextlib import AbstractContextManager, nullcontext
 from pathlib import Path
 from typing import Literal, NamedTuple
 
-from tsreg_cli.errors import PipelineError, TsregError
-from tsreg_cli.extract import Extraction, extract
+from tsreg_cli.errors import RecordingError, TsregError, UsageError, prefixed
+from tsreg_cli.extract import Extraction, check_recording_path, extract
 from tsreg_cli.fileio import atomic_directory, load_model, save_model
 from tsreg_cli.models.cell import Cell
 from tsreg_cli.models.extract_config import ExtractConfig
@@ -111,7 +111,7 @@ def _save_states(folder: ExtractFolder, result: Extraction, scaling: TangentScal
 def _extract_train(train: Path, config: ExtractConfig) -> tuple[Extraction, Demonstration]:
     trained = extract(train, config)
     if trained.demonstration is None:
-        raise PipelineError(
+        raise RecordingError(
             f"{train}: no demonstration in the training recording (no key-frame markers)"
         )
     return trained, trained.demonstration
@@ -120,9 +120,9 @@ def _extract_train(train: Path, config: ExtractConfig) -> tuple[Extraction, Demo
 def _extract_test(test: Path, config: ExtractConfig) -> Extraction:
     tested = extract(test, config)
     if tested.names[0] != TEST_STATE:
-        raise PipelineError(f"{test}: expected its first state to be named {TEST_STATE}")
+        raise RecordingError(f"{test}: expected its first state to be named {TEST_STATE}")
     if tested.demonstration is not None:
-        raise PipelineError(
+        raise RecordingError(
             f"{test}: the test recording has key-frame markers; it should observe the object "
             "only (state markers)"
         )
@@ -134,7 +134,7 @@ def observations(
 ) -> tuple[NodeSet | None, ...]:
     """Per step, the test state observed before it (None for the first and unobserved ones)."""
     if len(states) > steps + 1:
-        raise PipelineError(
+        raise RecordingError(
             f"{test}: {len(states)} states, but the demonstration has {steps} step(s): at most "
             f"{steps + 1} (one before each step and one after the last)"
         )
@@ -289,13 +289,16 @@ def run_pair(
     """Run every stage on a training recording (or the best of several) and a test recording
     into the run folder ``out``.
 
-    Files appear in ``out`` only when the whole run succeeded.
+    Files appear in ``out`` only when the whole run succeeded. A path that cannot be a
+    recording is refused before the first stage.
     """
     trains = [train] if isinstance(train, Path) else list(train)
     if not spaces:
-        raise PipelineError("no space to run: give tangent, cartesian or both")
+        raise UsageError("no space to run: give tangent, cartesian or both")
     if not trains:
-        raise PipelineError("no training recording to run")
+        raise UsageError("no training recording to run")
+    for recording in (*trains, test):  # nothing is done when one is missing or no recording
+        check_recording_path(recording)
     stage = _Stages(stage_names(spaces, len(trains)), on_stage)
     run_name = experiment or experiment_name(trains[0], test)
     with atomic_directory(out) as tmp:
@@ -308,8 +311,8 @@ def run_pair(
                     space, pair, folder, cell=settings.cell, params=settings.params, stage=stage,
                     run_name=run_name,
                 )  # fmt: skip
-            except TsregError as exc:
-                raise PipelineError(f"{experiment or test}: {space} space: {exc}") from None
+            except TsregError as exc:  # of its own class: the space's failure keeps its exit code
+                raise prefixed(exc, f"{experiment or test}: {space} space") from None
         files = RunFiles(
             pair.demonstration,
             pair.test,

@@ -11,6 +11,7 @@ from tsreg_cli.fileio import load_model
 from tsreg_cli.files.guard import protect
 from tsreg_cli.files.reading import MAX_INPUT_BYTES, read_bounded
 from tsreg_cli.models.cell import Arm, Cell
+from tsreg_cli.models.nodes import NodeSet
 from tsreg_cli.models.report import PlanManifest
 from tsreg_cli.simulate.verdict import Goal
 
@@ -83,3 +84,14 @@ def check_cell(manifest: PlanManifest, cell: Cell, path: Path) -> None:
                 f"{made[1]}, UTOOL {made[2]} {made[3]}, /PROG {made[4]}; the cell has UFRAME "
                 f"{here[0]} {here[1]}, UTOOL {here[2]} {here[3]}, /PROG {here[4]}"
             )
+
+
+def check_test(manifest: PlanManifest, test: NodeSet, path: Path) -> None:
+    """The plan was made for a test object like ``test`` (read from ``path``): its targets have
+    the test object's node count."""
+    counts = sorted({len(target.nodes) for target in manifest.targets})
+    if counts and counts != [len(test.nodes)]:
+        raise InputFileError(
+            f"{path}: the test object has {len(test.nodes)} nodes but the plan's targets have "
+            f"{' or '.join(map(str, counts))}: is it the test state the plan was made for?"
+        )
