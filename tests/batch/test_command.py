@@ -130,7 +130,7 @@ def test_real_pairs_on_the_dask_cluster(cluster: str, tmp_path: Path) -> None:
     assert result.exit_code == 1, result.stderr
     text = (out / "REPORT.md").read_text()
     assert "## straighten: straighten-1" in text and "broken" not in text
-    assert (out / "straighten-1.png").is_file()
+    assert (out / "REPORT.straighten-1.png").is_file() and "](REPORT.straighten-1.png)" in text
     table = csv.DictReader(io.StringIO((out / "batch.csv").read_text()))
     rows = {(r["pair"], r["space"]): r for r in table}
     assert rows["straighten-1", "tangent"]["verdict"] == "pass"

@@ -1,5 +1,6 @@
 """`tsreg report`: golden tables, the paper check on known numbers, figures and error paths."""
 
+import re
 from pathlib import Path
 
 import pytest
@@ -10,7 +11,7 @@ from tests.report.fixtures import write_cloth_run, write_rope_run
 from tsreg_cli.cli import app
 from tsreg_cli.errors import InputFileError
 from tsreg_cli.pipeline import RunFolder
-from tsreg_cli.report.document import compose_report, figure_names
+from tsreg_cli.report.document import compose_report, figure_names, overview_name
 from tsreg_cli.report.paper import paper_check
 from tsreg_cli.report.tables import space_rows
 
@@ -30,7 +31,7 @@ def test_report_matches_golden(runs: Path) -> None:
         RunFolder(runs / "straighten-test_2").load_run(),
         RunFolder(runs / "unfold-narrow").load_run(),
     ]
-    text = compose_report(data, figure_names(data), "overview.png")
+    text = compose_report(data, figure_names(data, "REPORT.md"), overview_name("REPORT.md"))
     assert_golden_text("report/REPORT.md", text)
 
 
@@ -78,9 +79,33 @@ def test_command_writes_report_and_figures(runs: Path, tmp_path: Path) -> None:
     )
     assert result.exit_code == 0, result.stderr
     text = out.read_text()
-    for name in ("overview.png", "straighten-test_2.png", "unfold-narrow.png"):
+    figures = ["REPORT.overview.png", "REPORT.straighten-test_2.png", "REPORT.unfold-narrow.png"]
+    for name in figures:
         assert f"]({name})" in text
         assert (out.parent / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in out.parent.iterdir()) == sorted(["REPORT.md", *figures])
+
+
+def _linked(report: Path) -> set[str]:
+    return set(re.findall(r"!\[[^\]]*\]\(([^)]+)\)", report.read_text()))
+
+
+def test_two_reports_in_one_folder_keep_their_own_figures(runs: Path, tmp_path: Path) -> None:
+    """`make experiments` writes straighten.md, unfold.md, ... and REPORT.md into one folder: a
+    later report must not overwrite (or link to) an earlier one's figures."""
+    folder = tmp_path / "out"
+    rope, cloth = str(runs / "straighten-test_2"), str(runs / "unfold-narrow")
+    assert runner.invoke(app, ["report", rope, "--out", str(folder / "rope.md")]).exit_code == 0
+    first = {p.name: p.read_bytes() for p in folder.iterdir()}
+    result = runner.invoke(app, ["report", cloth, rope, "--out", str(folder / "all.md")])
+    assert result.exit_code == 0, result.stderr
+    assert {name: (folder / name).read_bytes() for name in first} == first
+    rope_figures, all_figures = _linked(folder / "rope.md"), _linked(folder / "all.md")
+    assert rope_figures == {"rope.overview.png", "rope.straighten-test_2.png"}
+    assert all_figures == {
+        "all.overview.png", "all.unfold-narrow.png", "all.straighten-test_2.png"
+    }  # fmt: skip
+    assert {p.name for p in folder.iterdir()} == {"rope.md", "all.md"} | rope_figures | all_figures
 
 
 def test_not_a_run_folder_is_one_line_and_writes_nothing(tmp_path: Path) -> None:
@@ -107,5 +132,9 @@ def test_figure_names_are_distinct() -> None:
         def __init__(self, name: str) -> None:
             self.name = name
 
-    names = figure_names([Named("a b"), Named("a b"), Named("c")])  # type: ignore[list-item]
-    assert names == ["a-b.png", "a-b-2.png", "c.png"]
+    runs = [Named("a b"), Named("a b"), Named("c"), Named("overview")]
+    names = figure_names(runs, "my report.md")  # type: ignore[arg-type]
+    assert names == [
+        "my-report.a-b.png", "my-report.a-b-2.png", "my-report.c.png", "my-report.overview-2.png"
+    ]  # fmt: skip
+    assert overview_name("my report.md") == "my-report.overview.png"  # a run's never takes it

@@ -13,16 +13,26 @@ def report(
     runs: Annotated[list[Path], typer.Argument(help="`tsreg run` output folders")],
     out: Annotated[Path, typer.Option("--out", help="Markdown report to write")],
     figures: Annotated[
-        bool, typer.Option("--figures/--no-figures", help="PNG figures next to the report")
+        bool,
+        typer.Option(
+            "--figures/--no-figures",
+            help="PNG figures next to the report, named after it (REPORT.md: REPORT.overview.png "
+            "and REPORT.<run folder>.png)",
+        ),
     ] = True,
     cell: Annotated[
         Path | None,
         typer.Option(
-            "--cell", help="cell.yaml the runs were played back in (overview.png's tolerances)"
+            "--cell",
+            help="cell.yaml the runs were played back in (the overview figure's tolerances)",
         ),
     ] = None,
 ) -> None:
-    """Compare the spaces of every RUN folder; write REPORT.md and its PNG figures."""
+    """Compare the spaces of every RUN folder; write the Markdown report OUT and its PNG figures.
+
+    The figures are named after the report (OUT REPORT.md: REPORT.overview.png and
+    REPORT.<run folder>.png beside it), so several reports can share one folder.
+    """
     from tsreg_cli.fileio import check_writable, load_model, write_bytes
     from tsreg_cli.models.cell import Cell
     from tsreg_cli.pipeline import RunFolder

@@ -7,7 +7,7 @@ measures a shape against the test edge, ``tables`` turns each run into rows and 
 write.
 """
 
-from tsreg_cli.report.document import compose_report, figure_names
+from tsreg_cli.report.document import compose_report, figure_names, overview_name
 from tsreg_cli.report.figures import overview_figure, run_figure
 from tsreg_cli.report.geometry import EdgeGeometry, edge_geometry
 from tsreg_cli.report.paper import paper_check
@@ -22,6 +22,7 @@ __all__ = [
     "figure_names",
     "markdown_table",
     "overview_figure",
+    "overview_name",
     "paper_check",
     "render_report",
     "run_figure",

@@ -2,6 +2,7 @@
 
 import re
 from collections.abc import Sequence
+from pathlib import PurePath
 
 from tsreg_cli.pipeline import RunData
 from tsreg_cli.report.comparisons import (
@@ -41,13 +42,31 @@ DEFINITIONS = """\
 """
 
 
-def figure_names(runs: Sequence[RunData]) -> list[str]:
-    """A distinct PNG file name per run, from its folder name."""
+def _safe(name: str, fallback: str) -> str:
+    """``name`` with every run of characters a Markdown link or a shell would trip on as ``-``."""
+    return re.sub(r"[^A-Za-z0-9_.-]+", "-", name).strip("-") or fallback
+
+
+def figure_prefix(report_name: str) -> str:
+    """What every figure of the report ``report_name`` is named after: its name without the
+    suffix (``REPORT.md`` -> ``REPORT``), so two reports in one folder keep their own figures."""
+    return _safe(PurePath(report_name).stem, "report")
+
+
+def overview_name(report_name: str) -> str:
+    """The overview figure's file name: ``REPORT.overview.png`` beside ``REPORT.md``."""
+    return f"{figure_prefix(report_name)}.overview.png"
+
+
+def figure_names(runs: Sequence[RunData], report_name: str) -> list[str]:
+    """A distinct PNG file name per run, ``<report>.<run folder>.png``, none the overview's."""
+    prefix = figure_prefix(report_name)
     names: list[str] = []
+    taken = {overview_name(report_name)}
     for run in runs:
-        stem = re.sub(r"[^A-Za-z0-9_.-]+", "-", run.name).strip("-") or "run"
+        stem = f"{prefix}.{_safe(run.name, 'run')}"
         name, k = f"{stem}.png", 2
-        while name in names:
+        while name in names or name in taken:
             name, k = f"{stem}-{k}.png", k + 1
         names.append(name)
     return names

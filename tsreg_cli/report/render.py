@@ -4,9 +4,7 @@ from collections.abc import Sequence
 
 from tsreg_cli.models.cell import Tolerances
 from tsreg_cli.pipeline import RunData
-from tsreg_cli.report.document import compose_report, figure_names
-
-OVERVIEW = "overview.png"
+from tsreg_cli.report.document import compose_report, figure_names, overview_name
 
 
 def render_report(
@@ -17,10 +15,13 @@ def render_report(
 ) -> dict[str, bytes]:
     """File name (beside the report) -> bytes: the Markdown report, then each figure's PNG.
 
+    The figures are named after the report (``REPORT.md``: ``REPORT.overview.png``,
+    ``REPORT.<run folder>.png``), so reports written into one folder do not share figures.
+
     tolerances : one per run, of the cell it was played back in (drawn in the overview).
     """
-    names = figure_names(runs) if figures else None
-    overview = OVERVIEW if figures and OVERVIEW not in (names or []) else None
+    names = figure_names(runs, report_name) if figures else None
+    overview = overview_name(report_name) if figures else None
     files = {report_name: compose_report(runs, names, overview).encode("utf-8")}
     if names is not None:
         from tsreg_cli.plotting import png_bytes
