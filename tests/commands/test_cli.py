@@ -48,7 +48,7 @@ def test_registration_options_have_their_own_panel(command: str) -> None:
     params = group.commands[command].params
     panelled = {p.name for p in params if getattr(p, "rich_help_panel", None) == REGISTRATION_PANEL}
     assert panelled == set(NAMES)
-    assert len(NAMES) == 15  # ... --tangent and --pitch-scale: the 3-D tangent space
+    assert len(NAMES) == 16  # ... --tangent, --pitch-scale (3-D tangent space), --memory-budget
     text = _help(command, "--help")
     start = text.index(f"─ {REGISTRATION_PANEL} ")
     end = text.index("╰", start)

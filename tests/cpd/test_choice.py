@@ -7,7 +7,7 @@ from tests.cpd.shapes import shuffled, smooth_warp
 from tsreg_cli.cpd import EmOptions, NonRigidOptions, register_nonrigid
 from tsreg_cli.cpd.choice import IDENTITY_BOUND, choose_kernel, identity_bound
 from tsreg_cli.cpd.kernel import gaussian_kernel
-from tsreg_cli.cpd.memory import dense_bytes, largest_dense
+from tsreg_cli.cpd.memory import DEFAULT_BUDGET, dense_bytes, largest_dense
 from tsreg_cli.errors import CpdError
 
 
@@ -86,10 +86,68 @@ def test_a_dense_kernel_that_cannot_fit_is_refused_with_what_would() -> None:
     Y = np.random.default_rng(94).uniform(0, 1, (2000, 3))
     budget = dense_bytes(1000)
     with pytest.raises(CpdError) as err:
-        choose_kernel(Y, NonRigidOptions(low_rank="dense"), budget)
+        choose_kernel(Y, NonRigidOptions(low_rank="dense", memory_budget=budget))
     message = str(err.value)
     assert "M=2000" in message and f"at most M={largest_dense(budget)}" in message
-    assert "\n" not in message
+    assert "the memory budget is 23 MiB" in message and "\n" not in message
     assert largest_dense(budget) == 1000
     # auto never takes a dense path that does not fit: it factors the kernel instead
-    assert choose_kernel(Y, NonRigidOptions(beta=0.05), budget).path == "low-rank"
+    narrow = NonRigidOptions(beta=0.05, memory_budget=budget)
+    assert choose_kernel(Y, narrow).path == "low-rank"
+
+
+GIB = 1 << 30
+
+
+@pytest.mark.parametrize("budget", [dense_bytes(1000), DEFAULT_BUDGET])
+def test_the_kernel_is_the_options_choice_whatever_memory_is_free(
+    monkeypatch: pytest.MonkeyPatch, budget: int
+) -> None:
+    """One input and one set of options choose one kernel (and rank) on every machine: the memory
+    free at the time (MemAvailable) never enters the choice, only the budget does. 2000 points
+    with a narrow kernel: dense within the default 2 GiB, low rank within a 23 MiB budget."""
+    from tsreg_cli.cpd import memory
+
+    Y = np.random.default_rng(94).uniform(0, 1, (2000, 3))
+    nonrigid = NonRigidOptions(beta=0.05, memory_budget=budget)
+    chosen = []
+    for free in (dense_bytes(2000) * 2, 16 * GIB, 1 << 40):
+        monkeypatch.setattr(memory, "available_bytes", lambda free=free: free)
+        choice = choose_kernel(Y, nonrigid)
+        chosen.append((choice.path, None if choice.factor is None else choice.factor.L.shape[1]))
+    assert len(set(chosen)) == 1
+    assert chosen[0][0] == ("dense" if budget == DEFAULT_BUDGET else "low-rank")
+
+
+def test_a_machine_that_cannot_give_the_chosen_kernel_refuses(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The budget allows the dense kernel; this machine has 10 MiB free: refused, naming both
+    sizes and what to do, rather than another kernel chosen (another result) or an OOM kill."""
+    from tsreg_cli.cpd import memory
+
+    monkeypatch.setattr(memory, "available_bytes", lambda: 10 << 20)
+    Y = np.random.default_rng(95).uniform(0, 1, (2000, 3))
+    with pytest.raises(CpdError) as err:
+        choose_kernel(Y, NonRigidOptions(beta=0.05, low_rank="dense"))
+    assert str(err.value) == (
+        "the dense kernel for M=2000 moving points needs 92 MiB (within the memory budget of "
+        "2.0 GiB), but this machine can give 8 MiB now (80% of the 10 MiB available): free "
+        "memory, or give a smaller --memory-budget (it may choose another kernel, and so give "
+        "another result)"
+    )
+    for low_rank in ("auto", "low-rank"):  # auto tries the factor first, before allocating it
+        with pytest.raises(
+            CpdError,
+            match=r"^a rank-500 kernel factor for M=2000 moving points "
+            r"needs 21 MiB \(within the memory budget of 2\.0 GiB\), but this ",
+        ):
+            choose_kernel(Y, NonRigidOptions(beta=0.05, low_rank=low_rank))
+    # what the machine can give is enough for a smaller problem: chosen as ever
+    assert choose_kernel(Y[:200], NonRigidOptions(beta=0.05)).path == "dense"
+
+
+def test_a_budget_is_a_positive_number_of_bytes() -> None:
+    for bad in (0, -1, 1.5, True):
+        with pytest.raises(CpdError, match=r"memory_budget must be a number of bytes > 0"):
+            NonRigidOptions(memory_budget=bad)  # type: ignore[arg-type]

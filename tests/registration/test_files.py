@@ -170,3 +170,49 @@ def test_a_registration_that_never_tightens_is_an_error_not_a_quiet_result() -> 
     moved = register_states("cartesian", train, test, RegistrationParams(cartesian="3d"))
     gaps = np.min(np.linalg.norm(moved.transformed[:, None] - test[None], axis=2), axis=1)
     assert gaps.max() < 0.01 * 500
+
+
+@pytest.mark.parametrize("low_rank", ["low-rank", "dense"])
+def test_the_kernel_and_its_rank_are_recorded(tmp_path: Path, low_rank: str) -> None:
+    """The file says which kernel ran, and for a low-rank one its rank (the field's K pivots),
+    so that a result can be told apart from one of another kernel."""
+    params = RegistrationParams(low_rank=low_rank)
+    outcome = register_states("cartesian", arc_rope(120.0), arc_rope(60.0), params)
+    loaded = round_trip((outcome, params), tmp_path)
+    data = json.loads((tmp_path / "r.json").read_text())
+    assert loaded.kernel == data["kernel"] == low_rank
+    if low_rank == "low-rank":
+        assert 1 <= loaded.rank == outcome.rank == len(loaded.field.basis) <= 50 // 4  # type: ignore[operator]
+    else:
+        assert data["rank"] is None and outcome.rank == 0 and len(loaded.field.basis) == 50
+    assert from_model(loaded).rank == outcome.rank
+    assert data["params"]["memory_budget"] == 2.0
+
+
+def test_a_file_written_before_the_rank_and_budget_were_recorded_is_read(tmp_path: Path) -> None:
+    params = RegistrationParams(low_rank="low-rank")
+    outcome = register_states("cartesian", arc_rope(120.0), arc_rope(60.0), params)
+    data = json.loads(to_model(outcome, params).model_dump_json())
+    del data["rank"], data["params"]["memory_budget"]
+    (tmp_path / "old.json").write_text(json.dumps(data))
+    old = load_model(tmp_path / "old.json", Registration)
+    assert old.rank is None and old.params.memory_budget == 2.0
+    assert from_model(old).rank == outcome.rank  # its basis is the factor's pivots
+
+
+@pytest.mark.parametrize(
+    ("kernel", "rank", "problem"),
+    [
+        ("dense", 3, r"rank 3 is given for a dense kernel \(low-rank only\)"),
+        ("low-rank", 7, r"a rank-7 kernel's field has 7 pivots as its basis, this one \d+"),
+    ],
+)
+def test_a_rank_that_does_not_fit_the_kernel_is_refused(
+    saved: tuple[Path, dict[str, object], np.ndarray, np.ndarray],
+    kernel: str,
+    rank: int,
+    problem: str,
+) -> None:
+    _, data, _, _ = saved
+    with pytest.raises(ValidationError, match=problem):
+        Registration.model_validate({**data, "kernel": kernel, "rank": rank})

@@ -116,10 +116,21 @@ REGISTRATION_OPTIONS: tuple[tuple[str, Any, Any], ...] = (
         _option(
             LowRankChoice,
             "--low-rank",
-            "CPD kernel: dense, low-rank, or auto (chosen by the kernel measured and the memory "
-            "available)",
+            "CPD kernel: dense, low-rank, or auto (chosen by the kernel measured and "
+            "--memory-budget)",
         ),
         LowRankChoice.auto,
+    ),
+    (
+        "memory_budget",
+        _option(
+            float,
+            "--memory-budget",
+            "GiB the CPD kernel may use: with the number of training points it decides dense or "
+            "low rank and the rank, the same on every machine (never the memory free now); a "
+            "machine that cannot give what the chosen kernel needs refuses",
+        ),
+        2.0,
     ),
     ("index_scale", _option(float, "--index-scale", f"{INDEX_SCALE_HELP} (tangent space)"), 10.0),
     ("angle_scale", _option(float, "--angle-scale", f"{ANGLE_SCALE_HELP} (tangent space)"), 1.0),
@@ -292,6 +303,7 @@ def build_params(values: "Mapping[str, Any]") -> "RegistrationParams":
             normalize=values["normalize"],
             correspondence=CorrespondenceChoice(values["correspondence"]).value,
             low_rank=LowRankChoice(values["low_rank"]).value,
+            memory_budget=values["memory_budget"],
             scaling=scaling,
             cartesian=CartesianChoice(values["cartesian"]).value,
             orientation=OrientationChoice(values["orientation"]).value,

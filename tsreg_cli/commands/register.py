@@ -46,11 +46,12 @@ def register_command(
     save_model(out, to_model(outcome, params))
     matches = outcome.matches
     sharp = float(np.maximum.reduceat(matches.weights, matches.indptr[:-1]).mean())
+    kernel = f"rank-{outcome.rank} low-rank" if outcome.kernel == "low-rank" else outcome.kernel
     info(
         f"{space.value} registration: {len(train_state.nodes)} training onto "
         f"{len(test_state.nodes)} test nodes, {outcome.iterations} iterations, "
         f"{'converged' if outcome.converged else 'NOT converged (iteration cap)'}, "
-        f"sigma2 {outcome.sigma2:.4g}, {outcome.kernel} kernel, mean peak correspondence "
+        f"sigma2 {outcome.sigma2:.4g}, {kernel} kernel, mean peak correspondence "
         f"{sharp:.3f} ({matches.weights.size} of {matches.shape[0] * matches.shape[1]} entries "
         "kept)"
     )

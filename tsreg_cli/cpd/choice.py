@@ -3,7 +3,11 @@
 The kernel's structure decides, not M alone: a kernel that is the identity to 1e-16 (points
 many beta apart) needs no system at all; one whose pivoted-Cholesky residual (an upper bound of
 its spectrum's tail) reaches rank_tol at a rank where the factor is cheaper than the dense solve
-takes the low-rank path; the rest are dense, when they fit in memory.
+takes the low-rank path; the rest are dense, when they fit in the memory budget.
+
+The choice is a function of the moving points and the options alone (the budget is one of them,
+``NonRigidOptions.memory_budget``), never of the memory free when it runs; the machine is asked
+only whether it can give what the choice allocates (memory.ensure_available), and refuses if not.
 """
 
 import math
@@ -13,7 +17,13 @@ import numpy as np
 
 from tsreg_cli.arrays import FloatArray
 from tsreg_cli.cpd.lowrank import KernelFactor, pivoted_cholesky
-from tsreg_cli.cpd.memory import budget_bytes, dense_bytes, largest_dense, low_rank_bytes, mib
+from tsreg_cli.cpd.memory import (
+    dense_bytes,
+    ensure_available,
+    largest_dense,
+    low_rank_bytes,
+    mib,
+)
 from tsreg_cli.cpd.options import LOW_RANK_MIN_POINTS, MAX_AUTO_RANK, KernelPath, NonRigidOptions
 from tsreg_cli.errors import CpdError
 
@@ -62,38 +72,46 @@ def auto_rank(M: int, budget: int) -> int:
 def _refuse_dense(M: int, budget: int) -> CpdError:
     return CpdError(
         f"the dense kernel for M={M} moving points needs {mib(dense_bytes(M))} "
-        f"(3 M x M float64 arrays) and {mib(budget)} is available to it: use the low-rank "
-        f"kernel (about {mib(low_rank_bytes(M, auto_rank(M, budget)))}), or at most "
-        f"M={largest_dense(budget)} points for the dense one"
+        f"(3 M x M float64 arrays) and the memory budget is {mib(budget)}: use the low-rank "
+        f"kernel (about {mib(low_rank_bytes(M, auto_rank(M, budget)))}), a larger budget, or "
+        f"at most M={largest_dense(budget)} points for the dense one"
     )
 
 
-def choose_kernel(Y: FloatArray, nonrigid: NonRigidOptions, budget: int = -1) -> KernelChoice:
-    """The M-step for moving set Y (M, D), working units (see NonRigidOptions.low_rank).
+def _dense(M: int, budget: int) -> KernelChoice:
+    ensure_available(dense_bytes(M), f"the dense kernel for M={M} moving points", budget)
+    return KernelChoice("dense", None, 0.0)
 
-    budget : bytes the registration may use (default: 80 % of the memory available now).
-    """
+
+def choose_kernel(Y: FloatArray, nonrigid: NonRigidOptions) -> KernelChoice:
+    """The M-step for moving set Y (M, D), working units (see NonRigidOptions.low_rank), within
+    ``nonrigid.memory_budget``: the same for the same Y and options on any machine, or a
+    :class:`CpdError` when this machine cannot give the memory the choice needs."""
     M = Y.shape[0]
-    budget = budget_bytes() if budget < 0 else budget
+    budget = nonrigid.memory_budget
     dense_fits = dense_bytes(M) <= budget
     if nonrigid.low_rank == "dense":
         if not dense_fits:
             raise _refuse_dense(M, budget)
-        return KernelChoice("dense", None, 0.0)
+        return _dense(M, budget)
     cap = nonrigid.rank or auto_rank(M, budget)
     if low_rank_bytes(M, cap) > budget:
         raise CpdError(
             f"a rank-{cap} kernel factor for M={M} moving points needs "
-            f"{mib(low_rank_bytes(M, cap))}, {mib(budget)} is available: choose a lower rank"
+            f"{mib(low_rank_bytes(M, cap))} and the memory budget is {mib(budget)}: choose a "
+            "lower rank or a larger budget"
         )
+    factor_of = f"a rank-{cap} kernel factor for M={M} moving points"
     if nonrigid.low_rank == "low-rank":
+        ensure_available(low_rank_bytes(M, cap), factor_of, budget)
         factor = pivoted_cholesky(Y, nonrigid.beta, cap, nonrigid.rank_tol)
         return KernelChoice("low-rank", factor, factor.residual_trace)
     bound = identity_bound(Y, nonrigid.beta)
     if bound <= IDENTITY_BOUND:
         return KernelChoice("identity", None, bound)
     if M >= LOW_RANK_MIN_POINTS or not dense_fits:
+        ensure_available(low_rank_bytes(M, cap), factor_of, budget)
         factor = pivoted_cholesky(Y, nonrigid.beta, cap, nonrigid.rank_tol, give_up=dense_fits)
         if factor.reached(nonrigid.rank_tol) or not dense_fits:
             return KernelChoice("low-rank", factor, factor.residual_trace)
-    return KernelChoice("dense", None, 0.0)
+    return _dense(M, budget)

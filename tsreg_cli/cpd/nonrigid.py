@@ -22,7 +22,7 @@ from tsreg_cli.cpd.frame import to_input, working_frame
 from tsreg_cli.cpd.kernel import gaussian_kernel
 from tsreg_cli.cpd.linalg import spd_solve
 from tsreg_cli.cpd.lowrank import pivot_coefficients
-from tsreg_cli.cpd.memory import FLOAT, budget_bytes, mib
+from tsreg_cli.cpd.memory import FLOAT, ensure_available, mib
 from tsreg_cli.cpd.options import (
     DEFAULT_EM_OPTIONS,
     DEFAULT_NONRIGID_OPTIONS,
@@ -89,12 +89,15 @@ def _m_step(
 
 
 def _check_posterior_fits(N: int, M: int, options: EmOptions, budget: int) -> None:
+    if not options.keep_posterior:
+        return
     need = 2 * FLOAT * N * M  # the posterior and its sorted working copy
-    if options.keep_posterior and need > budget:
+    if need > budget:
         raise CpdError(
-            f"keeping the {M} x {N} posterior needs {mib(need)}, {mib(budget)} is available: "
-            "do not keep it (the sparse correspondence holds what carries weight)"
+            f"keeping the {M} x {N} posterior needs {mib(need)} and the memory budget is "
+            f"{mib(budget)}: do not keep it (the sparse correspondence holds what carries weight)"
         )
+    ensure_available(need, f"keeping the {M} x {N} posterior", budget)
 
 
 def register_nonrigid(
@@ -114,9 +117,8 @@ def register_nonrigid(
     frame = working_frame(x, y, options.normalize)
     norm = frame.normalization
     Yw = frame.Y
-    budget = budget_bytes()
-    _check_posterior_fits(x.shape[0], y.shape[0], options, budget)
-    kernel = choose_kernel(Yw, nonrigid, budget)
+    _check_posterior_fits(x.shape[0], y.shape[0], options, nonrigid.memory_budget)
+    kernel = choose_kernel(Yw, nonrigid)
     factor = kernel.factor
     step, initial = _m_step(kernel, Yw, nonrigid)
     sigma2 = start_sigma2(frame.X, Yw, options, norm.scale)

@@ -4,6 +4,7 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
+from tsreg_cli.cpd.memory import DEFAULT_BUDGET
 from tsreg_cli.errors import CpdError
 
 LowRankChoice = Literal["auto", "dense", "low-rank"]
@@ -106,14 +107,18 @@ class NonRigidOptions:
         M-step is the exact diagonal one (O(M)); else, from LOW_RANK_MIN_POINTS (300) on, the
         low-rank path when the factor reaches ``rank_tol`` within the rank at which it stays
         cheaper than dense (it stops early when the residual's measured decay says it will
-        not); else dense. A dense path that would not fit in memory is never taken by auto,
-        and refused with the sizes that would fit when asked for.
+        not); else dense. A dense path that would not fit in ``memory_budget`` is never taken
+        by auto, and refused with the sizes that would fit when asked for.
     rank : largest rank K of the low-rank factor; 0 means min(M // 4, MAX_AUTO_RANK) (beyond
-        M / 4 the factor costs about as much as the dense solve), within the memory available.
+        M / 4 the factor costs about as much as the dense solve), within ``memory_budget``.
     rank_tol : the factor stops growing once ``trace(G - L L^T) <= rank_tol * M``; since the
         residual is positive semi-definite this also bounds its spectral norm. The registered
         points move about linearly in that error (about 10 * rank_tol * M times the size of
         the data, measured; tests/cpd/test_lowrank.py).
+    memory_budget : bytes the kernel may use. With M and the options it decides the kernel and
+        the automatic rank, so that the choice (and the result) is the same on every machine;
+        the memory free at the time is asked only before the chosen kernel is allocated, and a
+        machine that cannot give it refuses (memory.ensure_available).
     """
 
     lam: float = 2.0
@@ -121,6 +126,7 @@ class NonRigidOptions:
     low_rank: LowRankChoice = "auto"
     rank: int = 0
     rank_tol: float = 1e-9
+    memory_budget: int = DEFAULT_BUDGET
 
     def __post_init__(self) -> None:
         for name in ("lam", "beta", "rank_tol"):
@@ -135,6 +141,9 @@ class NonRigidOptions:
             raise CpdError(f"rank must be an integer >= 0 (0: automatic), got {self.rank!r}")
         if self.rank_tol <= 0.0:
             raise CpdError(f"rank_tol must be > 0, got {self.rank_tol}")
+        budget = self.memory_budget
+        if isinstance(budget, bool) or not isinstance(budget, int) or budget <= 0:
+            raise CpdError(f"memory_budget must be a number of bytes > 0, got {budget!r}")
 
 
 DEFAULT_EM_OPTIONS = EmOptions()

@@ -19,6 +19,8 @@ MAX_ITERATIONS = 1_000_000
 # overflows near 1e-154 / 1e154) long before they mean anything for a rope or a cloth.
 SCALE_RANGE = (1e-9, 1e9)
 Kernel = Literal["dense", "low-rank", "identity"]
+MEMORY_BUDGET_RANGE = (1 / 1024, 1024.0)  # GiB: 1 MiB to 1 TiB
+DEFAULT_BUDGET_GIB = 2.0  # tsreg_cli.cpd.memory's (equal, tests/models; not imported: no numerics)
 
 
 class RegistrationParams(TsregModel):
@@ -82,7 +84,17 @@ class RegistrationParams(TsregModel):
             "kernel of the CPD field: dense, a low-rank approximation (pivoted Cholesky), or "
             "auto: chosen by the kernel measured (identity to 1e-16: a diagonal M-step; low rank "
             "from 300 training points when the factor reaches its error bound at a rank cheaper "
-            "than dense; else dense, if it fits in memory)"
+            "than dense; else dense, if it fits in memory_budget)"
+        ),
+    )
+    memory_budget: float = Field(
+        DEFAULT_BUDGET_GIB,
+        ge=MEMORY_BUDGET_RANGE[0],
+        le=MEMORY_BUDGET_RANGE[1],
+        description=(
+            "GiB the CPD kernel may use: with the number of training points it decides dense or "
+            "low rank and the automatic rank, the same on every machine (never the memory free "
+            "at the time); a machine that cannot give what the chosen kernel needs refuses"
         ),
     )
     scaling: TangentScaling = TangentScaling()
@@ -216,7 +228,16 @@ class Registration(TsregModel):
     converged: bool
     sigma2: float = Field(ge=0)
     kernel: Kernel = Field(
-        "dense", description="the M-step's kernel (RegistrationParams.low_rank chose it)"
+        "dense",
+        description="the M-step's kernel, chosen by params.low_rank and params.memory_budget "
+        "from the number of training points",
+    )
+    rank: int | None = Field(
+        None,
+        ge=1,
+        description="the rank K of the low-rank kernel's factor (the field's basis holds its K "
+        "pivots); null for a dense or identity kernel, and in files written before it was "
+        "recorded",
     )
     correspondence: SparseCorrespondence
     moving: list[list[float]] = Field(
@@ -238,5 +259,14 @@ class Registration(TsregModel):
             raise ValueError(
                 f"correspondence has {self.correspondence.shape[1]} training columns, "
                 f"moving has {m} points"
+            )
+        if self.rank is not None and self.kernel != "low-rank":
+            raise ValueError(
+                f"rank {self.rank} is given for a {self.kernel} kernel (low-rank only)"
+            )
+        if self.rank is not None and len(self.field.basis) != self.rank:
+            raise ValueError(
+                f"a rank-{self.rank} kernel's field has {self.rank} pivots as its basis, this one "
+                f"{len(self.field.basis)}"
             )
         return self

@@ -78,6 +78,7 @@ def to_model(outcome: RegistrationOutcome, params: RegistrationParams) -> Regist
         converged=outcome.converged,
         sigma2=float(outcome.sigma2),
         kernel=outcome.kernel,
+        rank=outcome.rank if outcome.kernel == "low-rank" else None,
         correspondence=_correspondence_model(outcome.matches),
         moving=_rows(outcome.moving),
         transformed=_rows(outcome.transformed),
@@ -214,5 +215,7 @@ def from_model(model: Registration, source: str = "registration") -> Registratio
         objective=(),
         field=field,
         kernel=model.kernel,
+        # a file from before the rank was recorded: a low-rank field's basis is its K pivots
+        rank=model.rank or (len(model.field.basis) if model.kernel == "low-rank" else 0),
         states=states,
     )

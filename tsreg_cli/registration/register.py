@@ -29,6 +29,7 @@ from tsreg_cli.arrays import FloatArray
 from tsreg_cli.cpd import EmOptions, NonRigidOptions, Progress, register_nonrigid
 from tsreg_cli.cpd.em import no_progress
 from tsreg_cli.cpd.estep import Capture, expectation, prepare_target
+from tsreg_cli.cpd.memory import budget_of
 from tsreg_cli.cpd.result import DisplacementField, NonRigidResult, Normalization
 from tsreg_cli.cpd.sparse import RowSparse
 from tsreg_cli.errors import CpdError, RegistrationError
@@ -64,6 +65,7 @@ class RegistrationOutcome(NamedTuple):
     objective: tuple[float, ...]
     field: DisplacementField  # the fitted map, in the registered space's units
     kernel: Kernel = "dense"  # the CPD M-step's kernel: dense, low-rank or identity
+    rank: int = 0  # the low-rank kernel's rank K; 0 for a dense or identity kernel
     states: NodeDigests | None = None  # the nodes registered, when known
 
     @property
@@ -171,7 +173,12 @@ def _cpd(
             target,
             moving,
             options=_em_options(params, anneal, target.shape[0]),
-            nonrigid=NonRigidOptions(lam=params.lam, beta=params.beta, low_rank=params.low_rank),
+            nonrigid=NonRigidOptions(
+                lam=params.lam,
+                beta=params.beta,
+                low_rank=params.low_rank,
+                memory_budget=budget_of(params.memory_budget),
+            ),
             progress=progress,
         )
     except CpdError as exc:
@@ -189,6 +196,7 @@ def _cpd(
         objective=result.objective,
         field=result.transform,
         kernel=result.kernel,
+        rank=result.low_rank,
     )
 
 
