@@ -15,14 +15,18 @@ EXIT_INTERRUPTED: Final = 130  # 128 + SIGINT
 EXIT_TERMINATED: Final = 143  # 128 + SIGTERM, as a shell reports a process the signal ended
 
 EXIT_CODES: Final[dict[int, str]] = {
-    EXIT_OK: "everything asked for was done, and every playback passed",
+    EXIT_OK: (
+        "everything asked for was done, and every playback it ran passed (`summarize`, `report` "
+        "and `export` describe verdicts; a failed one is no failure of theirs)"
+    ),
     EXIT_FAILED: (
         "the work ran and failed: a stage failed; a playback failed, or any space of any pair "
         "of `run` or `batch` failed (their run folders, summaries and tables are still written "
-        "whole); a pair of a batch failed, whatever its cause; or an output cannot be written"
+        "whole); a pair of a batch failed, whatever its cause; an output cannot be written; or "
+        "an internal error (please report it)"
     ),
     EXIT_INPUT: (
-        "nothing was done, because what the command was given cannot be used: an input (a JSON "
+        "nothing was written, because what the command was given cannot be used: an input (a JSON "
         "or YAML file, a recording, a plan's programs, a run folder) is missing, unreadable, "
         "malformed or does not validate, inputs do not belong together, an option's value is "
         "invalid or options conflict, or an output would overwrite an input"
@@ -45,7 +49,7 @@ class TsregError(Exception):
 
 
 class InputError(TsregError):
-    """What the command was given cannot be used; nothing was done (exit 2)."""
+    """What the command was given cannot be used; nothing is written (exit 2)."""
 
     exit_code = EXIT_INPUT
 
