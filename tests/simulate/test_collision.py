@@ -5,6 +5,7 @@ import pytest
 
 from tests.kinematics.chain import chain_frames, chain_tool0
 from tsreg_cli.fanuc.frames import tool_matrix
+from tsreg_cli.kinematics.link_envelopes import LINK_CAPSULES
 from tsreg_cli.kinematics.links import Gripper, arm_capsules, arm_points
 from tsreg_cli.models.cell import Arm, Cell
 from tsreg_cli.simulate.collision import arm_gaps, collisions, segment_distance, table_gaps
@@ -52,11 +53,12 @@ def test_the_gripper_capsules_end_at_the_tcp() -> None:
     q = np.array([[10.0, 20.0, 5.0, 30.0, -70.0, 40.0]])
     tool = tool_matrix(CELL)
     caps = arm_capsules(q, tool, GRIPPER)
-    assert caps.names == ("base", "upper arm", "forearm", "wrist", "gripper", "fingers")
+    links = ("base", "turret", "upper arm", "upper arm", "elbow", "forearm", "wrist", "flange")
+    assert caps.names == (*links, "gripper", "fingers")
     tcp = (chain_tool0(q[0]) @ tool)[:3, 3]
     np.testing.assert_allclose(caps.end[0, -1], tcp, atol=1e-12)
     np.testing.assert_allclose(np.linalg.norm(caps.end[0, -1] - caps.start[0, -1]), 0.06)
-    np.testing.assert_allclose(caps.start[0, 4], chain_tool0(q[0])[:3, 3], atol=1e-12)
+    np.testing.assert_allclose(caps.start[0, -2], chain_tool0(q[0])[:3, 3], atol=1e-12)
 
 
 def test_gaps_are_surface_distances() -> None:
@@ -64,13 +66,15 @@ def test_gaps_are_surface_distances() -> None:
     shift = np.array([0.0, 1.0, 0.0])
     moved = two._replace(start=two.start + shift, end=two.end + shift)
     gaps = arm_gaps(two, moved)
-    # the two bases (radius 0.10) are the nearest pair: 1 m apart axis to axis
-    assert gaps.distance[0] == pytest.approx(1.0 - 0.2)
+    # the two bases, the widest capsules, are the nearest pair: 1 m apart axis to axis
+    base, turret = LINK_CAPSULES[0], LINK_CAPSULES[1]
+    assert gaps.distance[0] == pytest.approx(1.0 - 2 * base.radius, abs=1e-4)  # nearly upright
     assert (two.names[gaps.first[0]], two.names[gaps.second[0]]) == ("base", "base")
     table = table_gaps(two, 0.0)
-    # at the zero pose the upper arm stands up from the J2 axis (0.330 m): its end is the lowest
-    assert two.names[table.first[0]] == "upper arm"
-    assert table.distance[0] == pytest.approx(0.330 - 0.065)
+    # at the zero pose the J1 turret (link_1, 0.330 m up, not turned) hangs lowest over the base
+    assert two.names[table.first[0]] == "turret"
+    lowest = 0.330 + min(turret.start[2], turret.end[2]) - turret.radius
+    assert table.distance[0] == pytest.approx(lowest)
 
 
 def _still(q: list[float], seconds: float) -> ArmSamples:

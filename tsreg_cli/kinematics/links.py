@@ -1,10 +1,12 @@
 """The LR Mate 200iD/7L's links as capsules (segments with a radius) for the collision check.
 
-The arm's points come from its chain (facts/fanuc.md): the shoulder (J2 axis) 50 mm in front of
-the J1 axis at 330 mm, the elbow (J3 axis) 440 mm up the upper arm, the wrist centre (J5 axis)
-35 mm above and 420 mm along the forearm, the flange 80 mm beyond the wrist centre. The radii
-envelope the castings of the arm (the upper arm is about 120 mm wide, the forearm about 100 mm,
-the wrist housing about 90 mm).
+Each link of the ROS-Industrial description (base_link, link_1 .. link_6) has a frame: the
+description's chain (facts/fanuc.md, joint origins and axes of lrmate200id7l_macro.xacro), joint
+values in the description convention (J3 from the upper arm; the controller's J3 is
+description J3 - J2). The envelope of each link is one or two capsules fixed in its frame,
+derived from the description's collision mesh of the link so that they contain it
+(:mod:`tsreg_cli.kinematics.link_envelopes`, tools/derive_envelopes.py); the gripper's body and
+fingers, which the description does not have, are the cell's (``tool_shape``).
 """
 
 from typing import Final, NamedTuple
@@ -12,15 +14,40 @@ from typing import Final, NamedTuple
 import numpy as np
 
 from tsreg_cli.arrays import FloatArray
-from tsreg_cli.kinematics.lrmate import A1, C1, C2, C3
-from tsreg_cli.kinematics.solver import forward
+from tsreg_cli.kinematics.link_envelopes import LINK_CAPSULES
 
-FOREARM_OFFSET: Final = 0.035
-"""The wrist centre's height above the J3-J5 line of the forearm, metres (the chain's J4 z)."""
+JOINT_ORIGINS: Final[FloatArray] = np.array(
+    [
+        [0.0, 0.0, 0.330],
+        [0.050, 0.0, 0.0],
+        [0.0, 0.0, 0.440],
+        [0.0, 0.0, 0.035],
+        [0.420, 0.0, 0.0],
+        [0.080, 0.0, 0.0],
+    ]
+)
+"""(6, 3) origin of joint k in the frame of the link before it, metres (the description's)."""
 
-ARM_LINKS: Final = ("base", "upper arm", "forearm", "wrist")
-ARM_RADII: Final = (0.10, 0.065, 0.055, 0.045)
-"""Capsule radius of each arm link, metres."""
+JOINT_AXES: Final[FloatArray] = np.array(
+    [
+        [0.0, 0.0, 1.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [-1.0, 0.0, 0.0],
+    ]
+)
+"""(6, 3) axis of joint k in its own frame (the description's)."""
+
+TOOL0_FROM_LINK6: Final[FloatArray] = np.array(
+    [[0.0, 0.0, 1.0, 0.0], [0.0, -1.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
+)
+"""tool0 (the flange, z out of it, x up at the zero pose) in link_6: the description's fixed
+joint rpy (pi, -pi/2, 0)."""
+
+LINK_NAMES: Final = tuple(c.name for c in LINK_CAPSULES)
+"""Name of each link capsule (a link cut in two has two of the same name)."""
 
 
 class Capsules(NamedTuple):
@@ -33,23 +60,36 @@ class Capsules(NamedTuple):
     names: tuple[str, ...]
 
 
+def _turns(axis: FloatArray, angle: FloatArray) -> FloatArray:
+    """Unit ``axis`` (3,), angles (m,) radians -> (m, 3, 3) rotations (Rodrigues)."""
+    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    s, c = np.sin(angle)[:, None, None], np.cos(angle)[:, None, None]
+    out: FloatArray = np.eye(3) + s * k + (1.0 - c) * (k @ k)
+    return out
+
+
+def link_frames(joints: FloatArray) -> FloatArray:
+    """(m, 6) joints, degrees, description convention -> (m, 7, 4, 4) the frames of base_link
+    and link_1 .. link_6 in the base-plate frame (base_link's), metres."""
+    q = np.radians(np.atleast_2d(np.asarray(joints, dtype=float)))
+    m = len(q)
+    frames = np.zeros((m, 7, 4, 4))
+    frames[:, 0] = np.eye(4)
+    for k in range(6):
+        step = np.zeros((m, 4, 4))
+        step[:, :3, :3] = _turns(JOINT_AXES[k], q[:, k])
+        step[:, :3, 3] = JOINT_ORIGINS[k]
+        step[:, 3, 3] = 1.0
+        frames[:, k + 1] = frames[:, k] @ step
+    return frames
+
+
 def arm_points(joints: FloatArray) -> FloatArray:
-    """(m, 6) joints, degrees, description convention -> (m, 4, 3) shoulder, elbow, wrist centre
-    and flange centre in the base-plate frame, metres."""
-    q = np.radians(np.atleast_2d(joints))
-    q1, q2, q3 = q[:, 0], q[:, 1], q[:, 2]
-    radial = np.stack([np.cos(q1), np.sin(q1), np.zeros_like(q1)], axis=1)
-    up = np.array([0.0, 0.0, 1.0])
-    shoulder = A1 * radial + C1 * up
-    # J2 about +y leans the upper arm forward; J3 about -y raises the forearm: its elevation is
-    # J3 - J2 (the controller's J3)
-    elbow = shoulder + C2 * (np.sin(q2)[:, None] * radial + np.cos(q2)[:, None] * up)
-    elevation = q3 - q2
-    along = np.cos(elevation)[:, None] * radial + np.sin(elevation)[:, None] * up
-    normal = -np.sin(elevation)[:, None] * radial + np.cos(elevation)[:, None] * up
-    wrist = elbow + FOREARM_OFFSET * normal + C3 * along
-    flange = forward(joints, np.eye(4))[:, :3, 3]
-    return np.stack([shoulder, elbow, wrist, flange], axis=1)
+    """(m, 6) joints, degrees, description convention -> (m, 4, 3) shoulder (J2 axis), elbow (J3
+    axis), wrist centre (J5 axis) and flange centre in the base-plate frame, metres."""
+    frames = link_frames(joints)
+    out: FloatArray = frames[:, [2, 3, 5, 6]][:, :, :3, 3]
+    return out
 
 
 class Gripper(NamedTuple):
@@ -61,16 +101,35 @@ class Gripper(NamedTuple):
     finger_radius: float
 
 
+def _link_capsules(frames: FloatArray) -> Capsules:
+    """The link capsules moved by the (m, 7, 4, 4) link frames."""
+    chosen = frames[:, [c.link for c in LINK_CAPSULES]]
+    rotation, origin = chosen[:, :, :3, :3], chosen[:, :, :3, 3]
+    start = np.array([c.start for c in LINK_CAPSULES])
+    end = np.array([c.end for c in LINK_CAPSULES])
+    radius = np.array([c.radius for c in LINK_CAPSULES])
+    moved_start = np.einsum("mkij,kj->mki", rotation, start) + origin
+    moved_end = np.einsum("mkij,kj->mki", rotation, end) + origin
+    return Capsules(moved_start, moved_end, radius, LINK_NAMES)
+
+
+def link_capsules(joints: FloatArray) -> Capsules:
+    """The capsules of the description's links at ``joints`` (m, 6, degrees, description
+    convention) in the base-plate frame."""
+    return _link_capsules(link_frames(joints))
+
+
 def arm_capsules(joints: FloatArray, tool: FloatArray, gripper: Gripper) -> Capsules:
-    """The links, wrist and gripper of the arm at ``joints`` (m, 6, degrees, description
-    convention) in the base-plate frame; ``tool`` (4, 4) is the TCP on the flange."""
-    points = arm_points(joints)
-    tcp = forward(joints, tool)[:, :3, 3]
-    flange = points[:, 3]
+    """The links and gripper of the arm at ``joints`` (m, 6, degrees, description convention) in
+    the base-plate frame; ``tool`` (4, 4) is the TCP on the flange (tool0)."""
+    frames = link_frames(joints)
+    links = _link_capsules(frames)
+    flange_frame = frames[:, 6] @ TOOL0_FROM_LINK6
+    flange = flange_frame[:, :3, 3]
+    tcp = (flange_frame @ tool)[:, :3, 3]
     reach = np.linalg.norm(tcp - flange, axis=1, keepdims=True)
     root = tcp + (flange - tcp) * (gripper.finger_length / np.maximum(reach, 1e-9))
-    base = np.zeros_like(flange)
-    starts = np.stack([base, points[:, 0], points[:, 1], points[:, 2], flange, root], axis=1)
-    ends = np.stack([points[:, 0], points[:, 1], points[:, 2], flange, root, tcp], axis=1)
-    radius = np.array([*ARM_RADII, gripper.body_radius, gripper.finger_radius])
-    return Capsules(starts, ends, radius, (*ARM_LINKS, "gripper", "fingers"))
+    starts = np.concatenate([links.start, np.stack([flange, root], axis=1)], axis=1)
+    ends = np.concatenate([links.end, np.stack([root, tcp], axis=1)], axis=1)
+    radius = np.array([*links.radius, gripper.body_radius, gripper.finger_radius])
+    return Capsules(starts, ends, radius, (*links.names, "gripper", "fingers"))

@@ -1,5 +1,10 @@
-"""Collisions in the playback: both arms' links, wrists and grippers as capsules, from the joint
-samples the playback solved, against each other and against the table.
+"""Collisions in the playback: both arms' links and grippers as capsules, from the joint samples
+the playback solved, against each other and against the table.
+
+The link capsules enclose the collision meshes of the arm's description (ROS-Industrial
+fanuc_lrmate200id_support, :mod:`tsreg_cli.kinematics.link_envelopes`), so a distance measured
+between them is never larger than the distance between the meshes: a clearance that passes here
+passes with the meshes. The gripper's body and fingers are the cell's ``tool_shape``.
 
 Both arms are brought onto one time grid (joints interpolated between their 20 ms samples; an arm
 whose program has ended stays where it stopped). The smallest distance between any capsule of one
@@ -21,7 +26,8 @@ from tsreg_cli.models.report import Clearance, Violation, ViolationKind
 from tsreg_cli.simulate.motion import ArmSamples
 
 TABLE_FREE = ("base", "fingers")
-"""Capsules the table check leaves out: the base stands on the table, the fingertips are the TCP."""
+"""Capsules the table check leaves out: the base stands on the table (its capsule, round, reaches
+below it), the fingertips are the TCP."""
 
 
 def segment_distance(p0: FloatArray, p1: FloatArray, q0: FloatArray, q1: FloatArray) -> FloatArray:
