@@ -1,9 +1,10 @@
 """The paper's cloth unfolding on the sample scenes (section VI-A): tangent plans neither stretch
-nor compress the edge under either settings. The Cartesian baseline read as the paper's text
-(3-D metres, not normalised) over-stretches the wider and compresses the narrower cloth's edge,
-as the paper saw; as the authors' code ran it (the edge in the plane, each set normalised) its
-map also rescales the training edge by the ratio of the two folded edges' sizes, which turns the
-rotated cloth's compression into a stretch and the narrower cloth's too, and lets the wider pass."""
+nor compress the edge under either settings (the narrower cloth's fails the arms' clearance). The
+Cartesian baseline read as the paper's text (3-D metres, not normalised) over-stretches the wider
+and compresses the narrower cloth's edge, as the paper saw; as the authors' code ran it (the edge
+in the plane, each set normalised) its map also rescales the training edge by the ratio of the
+two folded edges' sizes, which turns the rotated cloth's compression into a stretch and the
+narrower cloth's too, and lets the wider pass."""
 
 from typing import Literal
 
@@ -44,10 +45,17 @@ Reports = dict[tuple[str, str, str], PlaybackReport]
 def test_tangent_plans_neither_stretch_nor_compress(reports: Reports, settings: str) -> None:
     for name in ("test_rotated", "test_wide", "test_narrow"):
         report = reports[(settings, name, "tangent")]
-        assert report.verdict == "pass", (name, report.violations)
         assert report.max_stretch <= 0.01
         assert report.max_compression <= 0.01
         assert abs(report.target_length_change) < 1e-9
+        if name == "test_narrow":
+            # the narrower cloth's corners are placed so near each other that the forearms'
+            # envelopes (which enclose the description's collision meshes) come closer than the
+            # cell's 50 mm: the plan fails by that alone
+            assert report.verdict == "fail"
+            assert {v.kind for v in report.violations} == {"collision"}, report.violations
+        else:
+            assert report.verdict == "pass", (name, report.violations)
 
 
 def _fails_by(report: PlaybackReport, kind: str) -> bool:

@@ -132,7 +132,9 @@ def test_an_arm_that_never_closes_is_a_problem() -> None:
 def test_a_plan_whose_arms_come_too_close_is_refused() -> None:
     from tsreg_cli.models.cell import Clearances
 
-    narrow = cloth_edge_warp(0.12)  # both corners placed 12 cm apart: the forearms meet
+    # both corners placed 16 cm apart: the forearms' envelopes come within 26 mm (at 12 cm, the
+    # envelopes, which enclose the castings, overlap)
+    narrow = cloth_edge_warp(0.16)
     result = gate(narrow, Cell(), force=False)
     close = [p for p in result.problems if "apart, the cell's clearance is 50 mm" in p]
     assert {p.split(" arm ")[0] for p in close} == {"left", "right"}
