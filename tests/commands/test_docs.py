@@ -132,7 +132,8 @@ def test_the_parameters_table_gives_the_option_defaults() -> None:
         documented |= dict(zip(flags, values, strict=True))
     wrong = {f: v for f, v in documented.items() if not _same(params[f].default, v)}
     assert not wrong, f"documented defaults that are not the options': {wrong}"
-    assert len(documented) == 16  # with --tangent, --pitch-scale (3-D) and --memory-budget
+    # with --tangent, --pitch-scale (the 3-D tangent space), --memory-budget
+    assert len(documented) == 16
 
 
 @pytest.mark.parametrize(
