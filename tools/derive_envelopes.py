@@ -1,6 +1,7 @@
 """Derive the LR Mate 200iD/7L's link capsules from the ROS-Industrial description's collision
-meshes: writes tsreg_cli/kinematics/link_envelopes.py and the test fixture of the meshes' hull
-vertices, tests/kinematics/data/lrmate200id7l_hulls.npz.
+meshes: writes tsreg_cli/kinematics/link_envelopes.py and the meshes' hull vertices,
+tsreg_cli/kinematics/data/lrmate200id7l_hulls.npz (package data: the exact arm-arm distance of
+tsreg_cli.kinematics.hull_distance measures them; licence note in data/NOTICE.md).
 
     .venv/bin/python tools/derive_envelopes.py [--mirror GIT_DIR] [--commit SHA] [--check]
 
@@ -38,7 +39,7 @@ from tsreg_cli.kinematics.links import JOINT_AXES, JOINT_ORIGINS
 
 ROOT = Path(__file__).resolve().parents[1]
 MODULE = ROOT / "tsreg_cli" / "kinematics" / "link_envelopes.py"
-FIXTURE = ROOT / "tests" / "kinematics" / "data" / "lrmate200id7l_hulls.npz"
+FIXTURE = ROOT / "tsreg_cli" / "kinematics" / "data" / "lrmate200id7l_hulls.npz"
 MIRROR = Path("/work/.mirror/ros-industrial+fanuc/repo")
 COMMIT = "8fee5e30e535378758ace26dfdffb8ab0403e23c"
 PACKAGE = "fanuc_lrmate200id_support"

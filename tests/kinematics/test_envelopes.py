@@ -1,7 +1,7 @@
 """The link capsules enclose the description's collision meshes: every hull vertex lies inside its
 link's capsules at any configuration, and a capsule clearance never exceeds the hulls' distance.
 
-The meshes' hull vertices are the fixture of tests/kinematics/hulls.py (ROS-Industrial
+The meshes' hull vertices are package data (tsreg_cli/kinematics/data, ROS-Industrial
 fanuc_lrmate200id_support, BSD-3-Clause: data/NOTICE.md); the link frames the vertices are moved
 by are the tabulated chain's (tests/kinematics/chain.py), independent of tsreg's.
 """

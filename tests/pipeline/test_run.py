@@ -156,17 +156,13 @@ def test_knotting_tangent_keeps_length_every_step(tmp_path: Path) -> None:
 @pytest.mark.parametrize("test", ["test_narrow", "test_wide", "test_rotated.bag"])
 def test_unfolding_tangent_neither_stretches_nor_compresses(tmp_path: Path, test: str) -> None:
     spaces = run("cloth_unfold", "train.mcap", test, tmp_path)
-    if test != "test_narrow":
-        assert_tangent_keeps_length_and_passes(spaces["tangent"])
-        return
-    # the narrower cloth's corners end so near each other that the forearms' envelopes (which
-    # enclose the description's collision meshes) come closer than the cell's 50 mm: the plan,
-    # written despite it, fails by that alone
-    assert_tangent_keeps_length(spaces["tangent"])
-    assert spaces["tangent"].verdict == "fail" and spaces["tangent"].forced
-    report = load_model(RunFolder(tmp_path).space("tangent").report, PlaybackReport)
-    assert {v.kind for v in report.violations} == {"collision", "forced"}
-    assert abs(report.final_length_change) <= Cell().tolerances.compression
+    assert_tangent_keeps_length_and_passes(spaces["tangent"])
+    if test == "test_narrow":
+        # the narrower cloth's corners end near each other: the forearms' capsules come within
+        # the cell's 50 mm, their collision meshes do not
+        report = load_model(RunFolder(tmp_path).space("tangent").report, PlaybackReport)
+        assert report.arm_clearance is not None
+        assert report.arm_clearance.distance >= Cell().clearances.arms
 
 
 def test_text_cartesian_compresses_the_rotated_cloth(tmp_path: Path) -> None:

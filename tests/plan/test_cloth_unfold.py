@@ -1,10 +1,11 @@
 """The paper's cloth unfolding on the sample scenes (section VI-A): tangent plans neither stretch
-nor compress the edge under either settings (the narrower cloth's fails the arms' clearance). The
-Cartesian baseline read as the paper's text (3-D metres, not normalised) over-stretches the wider
-and compresses the narrower cloth's edge, as the paper saw; as the authors' code ran it (the edge
-in the plane, each set normalised) its map also rescales the training edge by the ratio of the
-two folded edges' sizes, which turns the rotated cloth's compression into a stretch and the
-narrower cloth's too, and lets the wider pass."""
+nor compress the edge under either settings (the narrower cloth's keeps the arms' clearance by the
+collision meshes, which its capsules alone do not). The Cartesian baseline read as the paper's
+text (3-D metres, not normalised) over-stretches the wider and compresses the narrower cloth's
+edge, as the paper saw; as the authors' code ran it (the edge in the plane, each set normalised)
+its map also rescales the training edge by the ratio of the two folded edges' sizes, which turns
+the rotated cloth's compression into a stretch and the narrower cloth's too, and lets the wider
+pass."""
 
 from typing import Literal
 
@@ -48,14 +49,13 @@ def test_tangent_plans_neither_stretch_nor_compress(reports: Reports, settings: 
         assert report.max_stretch <= 0.01
         assert report.max_compression <= 0.01
         assert abs(report.target_length_change) < 1e-9
+        assert report.verdict == "pass", (name, report.violations)
         if name == "test_narrow":
-            # the narrower cloth's corners are placed so near each other that the forearms'
-            # envelopes (which enclose the description's collision meshes) come closer than the
-            # cell's 50 mm: the plan fails by that alone
-            assert report.verdict == "fail"
-            assert {v.kind for v in report.violations} == {"collision"}, report.violations
-        else:
-            assert report.verdict == "pass", (name, report.violations)
+            # the narrower cloth's corners are placed near each other: the forearms' capsules
+            # come within the cell's 50 mm, their collision meshes do not
+            assert report.arm_clearance is not None
+            assert report.arm_clearance.distance >= Cell().clearances.arms
+            assert report.arm_clearance.between == "left forearm and right forearm"
 
 
 def _fails_by(report: PlaybackReport, kind: str) -> bool:

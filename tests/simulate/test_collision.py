@@ -4,11 +4,26 @@ import numpy as np
 import pytest
 
 from tests.kinematics.chain import chain_frames, chain_tool0
-from tsreg_cli.fanuc.frames import tool_matrix
+from tests.kinematics.hulls import hulls_at
+from tsreg_cli.arrays import FloatArray
+from tsreg_cli.fanuc.frames import base_in_world, tool_matrix
+from tsreg_cli.kinematics.hull_distance import hull_distance, link_hulls
 from tsreg_cli.kinematics.link_envelopes import LINK_CAPSULES
 from tsreg_cli.kinematics.links import Gripper, arm_capsules, arm_points
+from tsreg_cli.kinematics.lrmate import LIMITS_DEG
 from tsreg_cli.models.cell import Arm, Cell
-from tsreg_cli.simulate.collision import arm_gaps, collisions, segment_distance, table_gaps
+from tsreg_cli.simulate.collision import (
+    EXACT_MARGIN,
+    Envelope,
+    arm_clearance,
+    arm_gaps,
+    body_gaps,
+    body_index,
+    collisions,
+    envelope,
+    segment_distance,
+    table_gaps,
+)
 from tsreg_cli.simulate.motion import ArmSamples
 
 CELL = Cell()
@@ -119,3 +134,76 @@ def test_a_wrist_below_the_table_is_found_though_the_tcp_is_above() -> None:
     tcp = arm_capsules(np.array([q]), tool_matrix(CELL), GRIPPER).end[0, -1]
     assert tcp[2] > 0.0
     assert {v.kind for v in found.violations} == {"link_table"}
+
+
+def _facing(rng: np.random.Generator, n: int) -> tuple[FloatArray, FloatArray]:
+    """(n, 6) joints of the left and right arm, J1 turned towards the other arm, J2 and J3 about
+    reaching forward: the links come close, often within the clearance."""
+    low, high = LIMITS_DEG[:, 0], LIMITS_DEG[:, 1]
+    left, right = rng.uniform(low, high, (n, 6)), rng.uniform(low, high, (n, 6))
+    left[:, 0], right[:, 0] = rng.uniform(-120.0, -10.0, n), rng.uniform(10.0, 120.0, n)
+    left[:, 1:3] = rng.uniform([-30, -30], [100, 120], (n, 2))
+    right[:, 1:3] = rng.uniform([-30, -30], [100, 120], (n, 2))
+    return left, right
+
+
+def _true_gap(envs: list[Envelope], joints: list[FloatArray], t: int, far: float) -> float:
+    """The distance of the two arms at sample t, independently: every body pair whose capsules are
+    nearer than ``far`` (the rest are farther by the capsules, which enclose the meshes), the
+    links as their hulls moved by the tabulated chain, the gripper as its capsules."""
+    bases = [base_in_world(CELL.left), base_in_world(CELL.right)]
+    hulls = [hulls_at(link_hulls(), joints[k][t], bases[k]) for k in range(2)]
+    capsule = body_gaps(envs[0].capsules, envs[1].capsules)[t]
+    segments = []
+    for env in envs:
+        owner = body_index(env.capsules.names)
+        segments.append(
+            {
+                b: (env.capsules.start[t, owner == b][0], env.capsules.end[t, owner == b][0])
+                for b in (7, 8)
+            }
+        )
+    radius = {7: CELL.tool_shape.body_radius, 8: CELL.tool_shape.finger_radius}
+    best = far
+    for i, j in zip(*np.nonzero(capsule < far), strict=True):
+        if i < 7 and j < 7:
+            d = max(hull_distance(hulls[0][i], hulls[1][j]).upper, 0.0)
+        elif i < 7:
+            d = hull_distance(hulls[0][i], np.array(segments[1][j])).upper - radius[j]
+        elif j < 7:
+            d = hull_distance(np.array(segments[0][i]), hulls[1][j]).upper - radius[i]
+        else:
+            d = float(capsule[i, j])
+        best = min(best, d)
+    return best
+
+
+def test_the_arm_clearance_is_the_meshes_distance_where_it_is_near_the_limit() -> None:
+    rng = np.random.default_rng(2026)
+    left, right = _facing(rng, 60)
+    times = np.arange(len(left), dtype=float)
+
+    def env(arm: Arm, q: FloatArray) -> Envelope:
+        lines, programs = np.zeros(len(q), dtype=int), np.array(["P"] * len(q))
+        return envelope(
+            CELL, arm, ArmSamples(times, np.zeros((len(q), 3)), q, lines, programs), times
+        )
+
+    envs = [env("left", left), env("right", right)]
+    within = CELL.clearances.arms + EXACT_MARGIN
+    gaps = arm_clearance(envs[0], envs[1], within)
+    capsules = body_gaps(envs[0].capsules, envs[1].capsules).reshape(len(times), -1).min(axis=1)
+    near = refined = 0
+    for t in range(len(times)):
+        truth = _true_gap(envs, [left, right], t, far=0.2)
+        if truth >= 0.2:
+            assert gaps.distance[t] == capsules[t]  # far: the capsules' distance stands
+            continue
+        assert gaps.distance[t] <= max(truth, 0.0) + 1e-9  # never larger than the meshes'
+        if gaps.distance[t] < within and truth > 0.0:
+            assert gaps.distance[t] == pytest.approx(truth, abs=1e-9)  # equal where it decides
+            near += 1
+            refined += truth - capsules[t] > 0.005
+        if gaps.distance[t] >= within:
+            assert gaps.distance[t] == capsules[t]
+    assert near >= 5 and refined >= 2  # the draw comes near, and the meshes are farther there

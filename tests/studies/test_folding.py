@@ -3,8 +3,9 @@
 The demonstration and the test states are the scenes' ground truth (what a perfect extraction
 gives; `make fold` extracts the test cloths from their recordings). The 3-D tangent space must
 fold every test cloth: length kept, the top layer on the bottom one, the final shape within the
-cell's tolerance (on the smaller and the turned cloth the arms then come closer than the cell's
-clearance, which fails those plans); the Cartesian warp's failures are measured.
+cell's tolerance (on the smaller cloth the arms' collision meshes then come closer than the cell's
+clearance, which fails that plan; on the turned one only their capsules do); the Cartesian warp's
+failures are measured.
 """
 
 import numpy as np
@@ -25,8 +26,9 @@ from tsreg_cli.studies.drape import BOX_HEIGHT, rope_drape
 from tsreg_cli.tangent.spatial import LAYER_LENGTH, layered_length
 
 TESTS = sorted(name for name in FOLD_CLOTHS if name != "train")
-CLOSE_FOLDS = ("test_small", "test_turned")
-"""Test cloths whose fold brings the two forearms' envelopes within the cell's arm clearance."""
+CLOSE_FOLDS = ("test_small",)
+"""Test cloths whose fold brings the two forearms' collision meshes within the cell's arm
+clearance (the turned cloth's brings their capsules within it, not the meshes)."""
 
 
 @pytest.fixture(scope="module")
@@ -65,13 +67,15 @@ def test_tangent_space_folds_every_test_cloth(demonstration: Demonstration, name
     target = np.array(warp.steps[0].target.nodes)
     assert arc_length(target) == pytest.approx(arc_length(np.array(test.nodes)), rel=1e-9)
     if name in CLOSE_FOLDS:
-        # the folding arm's forearm passes over the holding arm's: their envelopes (which enclose
-        # the description's collision meshes) come closer than the cell's 50 mm, and the plan,
-        # written despite it, fails by that alone
+        # the folding arm's forearm passes over the holding arm's: their collision meshes come
+        # closer than the cell's 50 mm, and the plan, written despite it, fails by that alone
         assert report.verdict == "fail"
         assert {v.kind for v in report.violations} == {"collision", "forced"}
     else:
         assert report.verdict == "pass", [v.message for v in report.violations]
+    assert report.arm_clearance is not None
+    close = report.arm_clearance.distance < Cell().clearances.arms
+    assert close == (name in CLOSE_FOLDS), report.arm_clearance
     assert report.target_layered_length > LAYER_LENGTH
     assert report.final_layered_length > LAYER_LENGTH  # layer on layer in the playback too
     assert report.final_mean_distance < Cell().tolerances.final_shape

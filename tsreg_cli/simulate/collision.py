@@ -1,16 +1,24 @@
-"""Collisions in the playback: both arms' links and grippers as capsules, from the joint samples
-the playback solved, against each other and against the table.
+"""Collisions in the playback: both arms' links and grippers, from the joint samples the playback
+solved, against each other and against the table.
 
-The link capsules enclose the collision meshes of the arm's description (ROS-Industrial
-fanuc_lrmate200id_support, :mod:`tsreg_cli.kinematics.link_envelopes`), so a distance measured
-between them is never larger than the distance between the meshes: a clearance that passes here
-passes with the meshes. The gripper's body and fingers are the cell's ``tool_shape``.
+Each link is a body of two shapes: its capsules (:mod:`tsreg_cli.kinematics.link_envelopes`),
+which enclose the collision mesh of the arm's description (ROS-Industrial
+fanuc_lrmate200id_support), and the mesh itself, convex, as its hull vertices
+(:mod:`tsreg_cli.kinematics.hull_distance`). The gripper's body and fingers are the cell's
+``tool_shape``, capsules only. The capsules are the broad phase: their distance is never larger
+than the meshes', but near a flat face of a casting it is smaller (~18 mm at the forearm's).
+Wherever two
+bodies' capsules come within the cell's arm clearance plus :data:`EXACT_MARGIN`, the distance is
+measured again exactly: between the two meshes' hulls (GJK), or between a mesh's hull and a
+gripper capsule. The arm-arm clearance reported is therefore never larger than the distance
+between the meshes and equal to it (to :data:`~tsreg_cli.kinematics.hull_distance.TOLERANCE`)
+wherever it is within the margin of the clearance, where the verdict is decided.
 
 Both arms are brought onto one time grid (joints interpolated between their 20 ms samples; an arm
-whose program has ended stays where it stopped). The smallest distance between any capsule of one
+whose program has ended stays where it stopped). The smallest distance between any body of one
 arm and any of the other, and between the table and any capsule but the base (which stands on it)
 and the fingers (their tips are the TCP, held to the workspace's table clearance), is measured at
-every sample and compared with the cell's clearances.
+every sample and compared with the cell's clearances (the table against the capsules alone).
 """
 
 from collections.abc import Callable
@@ -20,7 +28,9 @@ import numpy as np
 
 from tsreg_cli.arrays import BoolArray, FloatArray, IntArray, StrArray
 from tsreg_cli.fanuc.frames import base_in_world, tool_matrix
-from tsreg_cli.kinematics.links import Capsules, Gripper, arm_capsules
+from tsreg_cli.kinematics.hull_distance import hull_distance, link_hulls, moved
+from tsreg_cli.kinematics.link_envelopes import LINK_CAPSULES
+from tsreg_cli.kinematics.links import Capsules, Gripper, arm_capsules, link_frames
 from tsreg_cli.models.cell import Arm, Cell
 from tsreg_cli.models.report import Clearance, Violation, ViolationKind
 from tsreg_cli.simulate.motion import ArmSamples
@@ -28,6 +38,21 @@ from tsreg_cli.simulate.motion import ArmSamples
 TABLE_FREE = ("base", "fingers")
 """Capsules the table check leaves out: the base stands on the table (its capsule, round, reaches
 below it), the fingertips are the TCP."""
+
+BODIES = (
+    *(next(c.name for c in LINK_CAPSULES if c.link == k) for k in range(7)),
+    "gripper",
+    "fingers",
+)
+"""The bodies of an arm the arm-arm check measures: base_link, link_1 .. link_6 (by their capsules'
+names, each also its mesh's hull), then the gripper's two capsules."""
+
+LINK_BODIES = 7
+"""Bodies 0 .. 6 are links with a hull; the rest are capsules only."""
+
+EXACT_MARGIN = 0.025
+"""Above the cell's arm clearance, metres: bodies whose capsules come within clearance plus this
+are measured exactly (the forearm's capsule reaches ~18 mm beyond its mesh's flat faces)."""
 
 
 def segment_distance(p0: FloatArray, p1: FloatArray, q0: FloatArray, q1: FloatArray) -> FloatArray:
@@ -62,10 +87,12 @@ def segment_distance(p0: FloatArray, p1: FloatArray, q0: FloatArray, q1: FloatAr
 
 
 class Envelope(NamedTuple):
-    """One arm on the common time grid: its capsules in world and its /MN line at each time, with
-    the program the line is in."""
+    """One arm on the common time grid: its capsules in world, the (m, 7, 4, 4) world frames of
+    base_link and link_1 .. link_6 (the hulls' frames) and its /MN line at each time, with the
+    program the line is in."""
 
     capsules: Capsules
+    frames: FloatArray
     lines: IntArray
     programs: StrArray
 
@@ -86,12 +113,9 @@ def envelope(cell: Cell, arm: Arm, samples: ArmSamples, times: FloatArray) -> En
     local = arm_capsules(joints, tool_matrix(cell), gripper)
     base = base_in_world(cell.arm(arm))
 
-    def moved(points: FloatArray) -> FloatArray:
-        out: FloatArray = points @ base[:3, :3].T + base[:3, 3]
-        return out
-
-    world = Capsules(moved(local.start), moved(local.end), local.radius, local.names)
-    return Envelope(world, lines, programs)
+    world = Capsules(moved(local.start, base), moved(local.end, base), local.radius, local.names)
+    frames: FloatArray = base @ link_frames(joints)
+    return Envelope(world, frames, lines, programs)
 
 
 class Gaps(NamedTuple):
@@ -112,6 +136,100 @@ def arm_gaps(a: Capsules, b: Capsules) -> Gaps:
     best = np.argmin(flat, axis=1)
     k = len(b.radius)
     return Gaps(flat[np.arange(len(flat)), best], best // k, best % k)
+
+
+def body_index(names: tuple[str, ...]) -> IntArray:
+    """The body (:data:`BODIES`) each capsule of :func:`~tsreg_cli.kinematics.links.arm_capsules`
+    belongs to: its link for the link capsules, then the gripper and the fingers."""
+    links = [c.link for c in LINK_CAPSULES]
+    if len(names) != len(links) + 2:
+        raise ValueError(f"expected {len(links)} link capsules and the gripper's two: {names}")
+    return np.array([*links, LINK_BODIES, LINK_BODIES + 1])
+
+
+def body_gaps(a: Capsules, b: Capsules) -> FloatArray:
+    """(m, 9, 9) the smallest capsule surface distance between each body of arm ``a`` and each
+    of ``b`` at each of the m times, metres (negative: the capsules overlap)."""
+    d = segment_distance(
+        a.start[:, :, None], a.end[:, :, None], b.start[:, None, :], b.end[:, None, :]
+    )
+    d = d - a.radius[None, :, None] - b.radius[None, None, :]
+    first, second = body_index(a.names), body_index(b.names)
+    out = np.full((len(d), len(BODIES), len(BODIES)), np.inf)
+    for i, bi in enumerate(first.tolist()):
+        for j, bj in enumerate(second.tolist()):
+            out[:, bi, bj] = np.minimum(out[:, bi, bj], d[:, i, j])
+    return out
+
+
+def _relative(first: FloatArray, second: FloatArray) -> FloatArray:
+    """(n, 4, 4) rigid poses -> (n, 4, 4) each ``second`` in its ``first``'s frame."""
+    out = np.zeros_like(second)
+    turn = np.swapaxes(first[:, :3, :3], 1, 2)
+    out[:, :3, :3] = turn @ second[:, :3, :3]
+    out[:, :3, 3] = np.einsum("nij,nj->ni", turn, second[:, :3, 3] - first[:, :3, 3])
+    out[:, 3, 3] = 1.0
+    return out
+
+
+def _capsule_of(env: Envelope, body: int, t: int) -> tuple[FloatArray, float]:
+    """The (2, 3) segment ends in world and the radius of a gripper body at sample t."""
+    k = int(np.flatnonzero(body_index(env.capsules.names) == body)[0])
+    ends = np.stack([env.capsules.start[t, k], env.capsules.end[t, k]])
+    return ends, float(env.capsules.radius[k])
+
+
+def exact_gaps(a: Envelope, b: Envelope, gaps: FloatArray, within: float) -> FloatArray:
+    """The (m, 9, 9) body ``gaps`` of :func:`body_gaps`, every one below ``within`` metres
+    measured again exactly: between the two links' hulls (GJK, the lower end of its bracket),
+    or between a link's hull and a gripper capsule (the hull's distance from the capsule's
+    segment less its radius); gripper against gripper stays the capsules'. Where the hulls (or a
+    hull and a segment) touch or overlap, the capsules' gap stays if negative (it says how deep),
+    else 0.
+
+    Each exact distance is at least the capsules' (they enclose the hulls) and at most the
+    meshes' (the hulls are the meshes). Consecutive samples of a pair start GJK from the last.
+    """
+    hulls = link_hulls()
+    out = gaps.copy()
+    for i, j in zip(*np.nonzero(np.any(gaps < within, axis=0)), strict=True):
+        if i >= LINK_BODIES and j >= LINK_BODIES:
+            continue
+        samples = np.flatnonzero(gaps[:, i, j] < within)
+        world = np.broadcast_to(np.eye(4), (len(samples), 4, 4))  # a gripper: in world
+        first = a.frames[samples, i] if i < LINK_BODIES else world
+        second = b.frames[samples, j] if j < LINK_BODIES else world
+        # measured in a link's frame, the other body moved into it (the smaller hull of two)
+        if i < LINK_BODIES and (j >= LINK_BODIES or len(hulls[i]) >= len(hulls[j])):
+            fixed, poses, other, other_env = hulls[i], _relative(first, second), j, b
+        else:
+            fixed, poses, other, other_env = hulls[j], _relative(second, first), i, a
+        start = None
+        for pose, t in zip(poses, samples.tolist(), strict=True):
+            radius = 0.0
+            if other < LINK_BODIES:
+                points = moved(hulls[other], pose)
+            else:  # a gripper capsule's segment, in world: pose is the world in the link's frame
+                ends, radius = _capsule_of(other_env, other, t)
+                points = moved(ends, pose)
+            separation = hull_distance(fixed, points, start)
+            start = separation.simplex
+            if separation.lower > 0.0:
+                out[t, i, j] = separation.lower - radius
+            else:  # touching or overlapping: the capsules' overlap says how deep
+                out[t, i, j] = min(gaps[t, i, j], 0.0)
+    return out
+
+
+def arm_clearance(a: Envelope, b: Envelope, within: float) -> Gaps:
+    """The smallest distance between any body (:data:`BODIES`) of arm ``a`` and any of ``b`` at
+    each time, and which two: the capsules' where they are ``within`` metres or farther apart,
+    else the exact distance of :func:`exact_gaps`. Never larger than the distance between the
+    arms' meshes (and the gripper capsules), and equal to it wherever it is below ``within``."""
+    bodies = exact_gaps(a, b, body_gaps(a.capsules, b.capsules), within)
+    flat = bodies.reshape(len(bodies), -1)
+    best = np.argmin(flat, axis=1)
+    return Gaps(flat[np.arange(len(flat)), best], best // len(BODIES), best % len(BODIES))
 
 
 def table_gaps(a: Capsules, table_z: float) -> Gaps:
@@ -176,12 +294,11 @@ def check_arms(cell: Cell, envelopes: dict[Arm, Envelope], times: FloatArray) ->
     if len(envelopes) < 2:
         return Check(None, [])
     left, right = envelopes["left"], envelopes["right"]
-    gaps = arm_gaps(left.capsules, right.capsules)
     limit = cell.clearances.arms
+    gaps = arm_clearance(left, right, limit + EXACT_MARGIN)
 
     def between(k: int) -> str:
-        a, b = left.capsules.names[gaps.first[k]], right.capsules.names[gaps.second[k]]
-        return f"left {a} and right {b}"
+        return f"left {BODIES[gaps.first[k]]} and right {BODIES[gaps.second[k]]}"
 
     def message(k: int) -> str:
         apart = _mm(float(gaps.distance[k]))
