@@ -159,6 +159,12 @@ def test_knotting_tangent_keeps_length_every_step(tmp_path: Path) -> None:
 def test_unfolding_tangent_neither_stretches_nor_compresses(tmp_path: Path, test: str) -> None:
     spaces = run("cloth_unfold", "train.mcap", test, tmp_path)
     assert_tangent_keeps_length_and_passes(spaces["tangent"])
+    if test == "test_narrow":
+        # the narrower cloth's corners end near each other: the forearms' capsules come within
+        # the cell's 50 mm, their collision meshes do not
+        report = load_model(RunFolder(tmp_path).space("tangent").report, PlaybackReport)
+        assert report.arm_clearance is not None
+        assert report.arm_clearance.distance >= Cell().clearances.arms
 
 
 def test_text_cartesian_compresses_the_rotated_cloth(tmp_path: Path) -> None:

@@ -116,10 +116,21 @@ REGISTRATION_OPTIONS: tuple[tuple[str, Any, Any], ...] = (
         _option(
             LowRankChoice,
             "--low-rank",
-            "CPD kernel: dense, low-rank, or auto (chosen by the kernel measured and the memory "
-            "available)",
+            "CPD kernel: dense, low-rank, or auto (chosen by the kernel measured and "
+            "--memory-budget)",
         ),
         LowRankChoice.auto,
+    ),
+    (
+        "memory_budget",
+        _option(
+            float,
+            "--memory-budget",
+            "GiB the CPD kernel may use: with the number of training points it decides dense or "
+            "low rank and the rank, the same on every machine (never the memory free now); a "
+            "machine that cannot give what the chosen kernel needs refuses",
+        ),
+        2.0,
     ),
     ("index_scale", _option(float, "--index-scale", f"{INDEX_SCALE_HELP} (tangent space)"), 10.0),
     ("angle_scale", _option(float, "--angle-scale", f"{ANGLE_SCALE_HELP} (tangent space)"), 1.0),
@@ -273,7 +284,7 @@ def build_params(values: "Mapping[str, Any]") -> "RegistrationParams":
     """Validated RegistrationParams from command-line values (bad values -> one-line error)."""
     from pydantic import ValidationError
 
-    from tsreg_cli.errors import InputFileError
+    from tsreg_cli.errors import UsageError
     from tsreg_cli.models.registration import RegistrationParams
     from tsreg_cli.models.tangent import TangentScaling
 
@@ -292,6 +303,7 @@ def build_params(values: "Mapping[str, Any]") -> "RegistrationParams":
             normalize=values["normalize"],
             correspondence=CorrespondenceChoice(values["correspondence"]).value,
             low_rank=LowRankChoice(values["low_rank"]).value,
+            memory_budget=values["memory_budget"],
             scaling=scaling,
             cartesian=CartesianChoice(values["cartesian"]).value,
             orientation=OrientationChoice(values["orientation"]).value,
@@ -303,7 +315,7 @@ def build_params(values: "Mapping[str, Any]") -> "RegistrationParams":
             f"--{'-'.join(str(p) for p in e['loc']).replace('_', '-')}: {e['msg']}"
             for e in err.errors(include_url=False)
         )
-        raise InputFileError(f"bad registration option: {problems}") from None
+        raise UsageError(f"bad registration option: {problems}") from None
 
 
 def registration_options(command: Callable[..., None]) -> Callable[..., None]:

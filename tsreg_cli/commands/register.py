@@ -29,7 +29,7 @@ def register_command(
 
     from tsreg_cli.fileio import load_model, save_model
     from tsreg_cli.models import NodeSet
-    from tsreg_cli.registration import register_pair, to_model
+    from tsreg_cli.registration import Pins, register_pair, to_model
     from tsreg_cli.registration.wording import orientation_line
 
     params = options.params
@@ -41,16 +41,18 @@ def register_command(
             np.asarray(test_state.nodes, dtype=np.float64),
             params,
             bar,
+            pins=Pins(train_state.pinned, test_state.pinned),
         )
     outcome = pair.outcome
     save_model(out, to_model(outcome, params))
     matches = outcome.matches
     sharp = float(np.maximum.reduceat(matches.weights, matches.indptr[:-1]).mean())
+    kernel = f"rank-{outcome.rank} low-rank" if outcome.kernel == "low-rank" else outcome.kernel
     info(
         f"{space.value} registration: {len(train_state.nodes)} training onto "
         f"{len(test_state.nodes)} test nodes, {outcome.iterations} iterations, "
         f"{'converged' if outcome.converged else 'NOT converged (iteration cap)'}, "
-        f"sigma2 {outcome.sigma2:.4g}, {outcome.kernel} kernel, mean peak correspondence "
+        f"sigma2 {outcome.sigma2:.4g}, {kernel} kernel, mean peak correspondence "
         f"{sharp:.3f} ({matches.weights.size} of {matches.shape[0] * matches.shape[1]} entries "
         "kept)"
     )
