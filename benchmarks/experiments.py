@@ -442,8 +442,9 @@ def experiments_page(runs: Sequence[Run]) -> str:
         _section("Every run", "One line per run and space.", OUTCOME, _all(runs, outcome_lines)),
         _section(
             "Smallest clearances",
-            "Arm-arm: between any capsule of the two arms; link-table: between the table top and "
-            "any link, wrist or gripper body. The cell asks for 50 mm and 20 mm.",
+            "The smallest distances the playback measured: arm-arm between the two arms' links, "
+            "link-table between the table top and any link, wrist or gripper body, each with "
+            "what came closest and when. The default cell asks for 50 mm and 20 mm.",
             CLEARANCE,
             _all(runs, clearance_lines),
         ),
