@@ -43,13 +43,13 @@ _SAMPLES, _INTERVAL = 10, 0.05  # /proc/loadavg samples for one reading of the r
 
 def commit(root: Path = ROOT) -> str:
     """``git rev-parse HEAD`` of the checkout at ``root``, ``+dirty`` when a tracked file
-    differs from it."""
+    differs from it (the pages of docs/results/ aside: writing them is not a change of code)."""
     try:
         head = subprocess.run(
             ["git", "rev-parse", "HEAD"], cwd=root, capture_output=True, text=True, check=True
         ).stdout.strip()
         changed = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"],
+            ["git", "status", "--porcelain", "--untracked-files=no", "--", ".", ":!docs/results"],
             cwd=root,
             capture_output=True,
             text=True,

@@ -79,7 +79,7 @@ def test_a_failed_write_leaves_the_old_page_and_no_temporary_file(
     assert out.read_text() == "old" and [p.name for p in tmp_path.iterdir()] == ["page.md"]
 
 
-def test_the_commit_is_marked_dirty_when_a_tracked_file_changed(tmp_path: Path) -> None:
+def test_the_commit_is_marked_dirty_when_a_tracked_file_but_a_page_changed(tmp_path: Path) -> None:
     def git(*args: str) -> str:
         done = subprocess.run(
             ["git", "-c", "user.name=t", "-c", "user.email=t@t", *args],
@@ -96,6 +96,13 @@ def test_the_commit_is_marked_dirty_when_a_tracked_file_changed(tmp_path: Path) 
     git("commit", "-q", "-m", "x")
     head = git("rev-parse", "HEAD")
     (tmp_path / "untracked").write_text("u")
+    assert results.commit(tmp_path) == head
+    (tmp_path / "docs" / "results").mkdir(parents=True)
+    (tmp_path / "docs" / "results" / "page.md").write_text("a")
+    git("add", "docs")
+    git("commit", "-q", "-m", "page")
+    head = git("rev-parse", "HEAD")
+    (tmp_path / "docs" / "results" / "page.md").write_text("rewritten by its script")
     assert results.commit(tmp_path) == head
     (tmp_path / "f").write_text("b")
     assert results.commit(tmp_path) == head + "+dirty"
