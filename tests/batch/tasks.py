@@ -84,9 +84,15 @@ def killed_pair(job: PairJob) -> RunSummary:
     return fake_run_pair(job)
 
 
+DEADLINE_S = 600
+"""How long a test waits for a pair's process to reach a state before it fails (a loaded machine
+slows every step; nothing waits for a time to pass)."""
+
+
 def stalled_pair(job: PairJob) -> RunSummary:
     """Pair ``quick`` runs at once (its process id in ``OUT/.quick.pid``); any other pair starts
-    writing its folder and then waits (for a signal), as a long extraction would."""
+    writing its folder and then waits for a signal, as a long extraction would (for
+    :data:`DEADLINE_S` at most, should none come)."""
     import time
 
     from tsreg_cli.fileio import atomic_directory
@@ -99,5 +105,5 @@ def stalled_pair(job: PairJob) -> RunSummary:
         return fake_run_pair(job)
     with atomic_directory(job.out) as tmp:
         (tmp / "half.json").write_text("{}")
-        time.sleep(120)
+        time.sleep(DEADLINE_S)
     raise AssertionError("not stopped")

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from tests.batch.tasks import fake_run_pair
+from tests.batch.tasks import DEADLINE_S, fake_run_pair
 from tsreg_cli.batch import jobs
 from tsreg_cli.cli import app
 from tsreg_cli.pipeline import RunFolder
@@ -87,9 +87,9 @@ def test_real_pairs_on_the_dask_cluster(cluster: str, tmp_path: Path) -> None:
         f"  - {{name: broken, train: {SAMPLES / 'train.bag'}, test: {tmp_path / 'none.bag'}}}\n"
     )
     out = tmp_path / "out"
-    result = runner.invoke(
-        app, ["batch", str(manifest), "--out", str(out), "--scheduler", cluster, "--report"]
-    )
+    # the in-process cluster answers at once; a loaded machine may take longer than the default
+    argv = ["batch", str(manifest), "--out", str(out), "--scheduler", cluster, "--report"]
+    result = runner.invoke(app, [*argv, "--connect-timeout", str(DEADLINE_S)])
     assert result.exit_code == 1, result.stderr
     text = (out / "REPORT.md").read_text()
     assert "## straighten: straighten-1" in text and "broken" not in text

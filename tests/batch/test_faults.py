@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from tests.batch.tasks import killed_pair
+from tests.batch.tasks import DEADLINE_S, killed_pair
 from tsreg_cli.batch import jobs
 from tsreg_cli.cli import app
 
@@ -77,7 +77,7 @@ def test_a_stopped_batch_writes_out_what_finished(
     args = [sys.executable, "-c", script, "batch", str(manifest), "--out", str(out)]
     batch = subprocess.Popen([*args, "--workers", "2"], cwd=REPO, stderr=subprocess.PIPE, text=True)
     pid_file = out / ".quick.pid"
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + DEADLINE_S
     # until quick's process has ended (it sent its result first) and slow is writing its folder
     while not (
         pid_file.is_file()
@@ -88,7 +88,7 @@ def test_a_stopped_batch_writes_out_what_finished(
         assert batch.poll() is None and time.monotonic() < deadline
         time.sleep(0.02)
     os.kill(batch.pid, stop)
-    _, stderr = batch.communicate(timeout=60)
+    _, stderr = batch.communicate(timeout=DEADLINE_S)
     assert batch.returncode == code, stderr
     assert stderr.splitlines()[-1] == line
     assert "Traceback" not in stderr

@@ -3,12 +3,16 @@ commands writing one output, a read-only file system and a full disk (each in a 
 namespace, with a tmpfs mounted read-only or 16 kB small)."""
 
 import os
+import select
 import shutil
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager, suppress
 from pathlib import Path
+from typing import Any
 
 import pytest
 from typer.testing import CliRunner
@@ -20,37 +24,83 @@ TSREG = Path(sys.executable).with_name("tsreg")
 SAMPLES = REPO / "sample_data" / "rope_straighten"
 
 
-def _until(condition: object, process: subprocess.Popen[str]) -> None:
-    deadline = time.monotonic() + 60
-    while not condition():  # type: ignore[operator]
-        assert process.poll() is None, process.communicate()[1]
-        assert time.monotonic() < deadline
+DEADLINE_S = 600
+"""How long a wait for a process's state may take before the test fails: far more than any
+step takes on a loaded machine, as nothing here waits for a time to pass."""
+
+
+def _until(condition: Callable[[], object], process: subprocess.Popen[Any]) -> None:
+    """Until ``condition()`` holds; fails at once if ``process`` ends first."""
+    deadline = time.monotonic() + DEADLINE_S
+    while not condition():
+        assert process.poll() is None, process.communicate()[1] or f"exit {process.returncode}"
+        assert time.monotonic() < deadline, f"still waiting after {DEADLINE_S} s"
         time.sleep(0.02)
 
 
-def _start_run(out: Path) -> subprocess.Popen[str]:
+def _full_pipe() -> tuple[int, int, int]:
+    """A pipe (read end, write end) whose buffer is full, and how many bytes fill it: a process
+    writing to it waits until the test reads."""
+    read, write = os.pipe()
+    os.set_blocking(write, False)
+    filled = 0
+    with suppress(BlockingIOError):
+        while True:  # PIPE_BUF-sized writes, each written whole or not at all
+            filled += os.write(write, bytes(select.PIPE_BUF))
+    with suppress(BlockingIOError):
+        while True:
+            filled += os.write(write, b"\0")
+    os.set_blocking(write, True)
+    return read, write, filled
+
+
+@contextmanager
+def _held_run(out: Path) -> Iterator[tuple[subprocess.Popen[bytes], Callable[[], str]]]:
+    """`tsreg run` with a full pipe for stderr: it makes its temporary folder, then waits in
+    writing its first line (its first stage's) until the test reads stderr, so it is still
+    running when the test signals it, however loaded the machine. Yields the process and what
+    reads its stderr to the end (the filling left out); the process is killed on leaving.
+
+    The extract config is given, so that no line comes before the temporary folder.
+    """
+    read, write, filled = _full_pipe()
     args = [str(TSREG), "run", str(SAMPLES / "train.bag"), str(SAMPLES / "test_2.mcap")]
-    return subprocess.Popen([*args, "--out", str(out)], stderr=subprocess.PIPE, text=True)
+    args += ["--config", str(SAMPLES / "extract.yaml"), "--out", str(out)]
+    try:
+        run = subprocess.Popen(args, stderr=write)
+    finally:
+        os.close(write)
+    with os.fdopen(read, "rb") as stderr:
+
+        def rest() -> str:
+            return stderr.read()[filled:].decode()
+
+        try:
+            yield run, rest
+        finally:
+            if run.poll() is None:
+                run.kill()
+            run.wait()
 
 
 def test_sigterm_mid_run_removes_the_temporary_and_writes_nothing(tmp_path: Path) -> None:
-    run = _start_run(tmp_path / "out")
-    _until(lambda: list(tmp_path.glob(".out.*.tmp")), run)
-    run.send_signal(signal.SIGTERM)
-    _, stderr = run.communicate(timeout=60)
-    assert run.returncode == 143
-    assert stderr.splitlines()[-1] == "tsreg run: error: terminated (SIGTERM)"
-    assert "Traceback" not in stderr
+    with _held_run(tmp_path / "out") as (run, stderr):
+        _until(lambda: list(tmp_path.glob(".out.*.tmp")), run)
+        run.send_signal(signal.SIGTERM)
+        text = stderr()
+        assert run.wait(timeout=DEADLINE_S) == 143, text
+    assert text.splitlines()[-1] == "tsreg run: error: terminated (SIGTERM)"
+    assert "Traceback" not in text
     assert list(tmp_path.iterdir()) == []  # no output, no temporary, no lock
 
 
 def test_the_next_writer_removes_what_a_killed_run_left(tmp_path: Path, workspace: Path) -> None:
     root = tmp_path / "runs"
     root.mkdir()
-    run = _start_run(root / "out")
-    _until(lambda: list(root.glob(".out.*.tmp")), run)
-    run.send_signal(signal.SIGKILL)
-    run.wait(timeout=60)
+    with _held_run(root / "out") as (run, _):
+        _until(lambda: list(root.glob(".out.*.tmp")), run)
+        run.send_signal(signal.SIGKILL)
+        assert run.wait(timeout=DEADLINE_S) == -signal.SIGKILL
     left = sorted(p.name for p in root.iterdir())
     assert len(left) == 2 and left[0].startswith(f".out.{run.pid}.") and left[1] == ".out.lock"
     argv = ["plan", str(workspace / "tangent.warp.json"), "--out", str(root / "out")]
@@ -78,7 +128,7 @@ def test_a_second_writer_of_one_output_fails_at_once(workspace: Path) -> None:
     ]
     assert not out.exists()
     pipe.write_text((workspace / "test.nodes.json").read_text())  # the first one goes on
-    _, stderr = first.communicate(timeout=60)
+    _, stderr = first.communicate(timeout=DEADLINE_S)
     assert first.returncode == 0, stderr
     assert out.is_file() and not lock.exists()
 
