@@ -1,6 +1,6 @@
 """Rendering a scene plan into sensor images, frame by frame (seeded per frame)."""
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from typing import NamedTuple
 
 import numpy as np
@@ -35,15 +35,34 @@ def sensor_frames(
     sensor: SensorModel = SensorModel(),  # noqa: B008
 ) -> Iterator[SensorFrame]:
     """Render and add sensor noise to every frame of ``scene``, for each of its cameras."""
+    for (frame,) in seeded_frames(scene, (seed,), sensor):
+        yield frame
+
+
+def seeded_frames(
+    scene: ScenePlan,
+    seeds: Sequence[int],
+    sensor: SensorModel = SensorModel(),  # noqa: B008
+) -> Iterator[tuple[SensorFrame, ...]]:
+    """:func:`sensor_frames` for several noise seeds at once, each frame rendered only once:
+    item i is frame i as each seed gives it, in the order of ``seeds``."""
     for index, frame in enumerate(scene.frames):
         mesh = frame_mesh(scene, frame)
-        clean = render(scene.camera, mesh)
-        images = kinect(clean.depth, clean.colour, np.random.default_rng([seed, index]), sensor)
-        more = []
-        for k, camera in enumerate(scene.more_cameras, start=1):
-            view = render(camera, mesh)
-            more.append(kinect(view.depth, view.colour, np.random.default_rng([seed, index, k]),
-                               sensor))  # fmt: skip
-        yield SensorFrame(
-            START_NS + index * PERIOD_NS, frame, images.depth, images.colour, tuple(more)
-        )
+        clean = [render(camera, mesh) for camera in scene.cameras]
+        seeded = []
+        for seed in seeds:
+            images = [
+                kinect(view.depth, view.colour, np.random.default_rng(rng), sensor)
+                for view, rng in zip(clean, _streams(seed, index, len(clean)), strict=True)
+            ]
+            stamp = START_NS + index * PERIOD_NS
+            seeded.append(
+                SensorFrame(stamp, frame, images[0].depth, images[0].colour, tuple(images[1:]))
+            )
+        yield tuple(seeded)
+
+
+def _streams(seed: int, index: int, cameras: int) -> list[list[int]]:
+    """The random streams of frame ``index``'s cameras: camera 0's is (seed, index), camera k's
+    (seed, index, k)."""
+    return [[seed, index], *([seed, index, k] for k in range(1, cameras))]
