@@ -5,15 +5,17 @@ from pathlib import Path
 
 from typer.testing import CliRunner
 
+from tests.extract.seeded import recording
+from tests.shared import Shared
 from tsreg_cli.cli import app
 from tsreg_cli.extract.inspect import inspect_recording, report
 from tsreg_cli.extract.reader import open_recording
 from tsreg_cli.models.extract_config import ExtractConfig
-from tsreg_cli.sample.variations import variation
 
 
-def test_inspect_reports_topics_encodings_offsets_and_markers(tmp_path: Path) -> None:
-    path, _ = variation("timing/stamp-offset").write(tmp_path, 11)  # 21 ms stamped, 37 ms logged
+def test_inspect_reports_topics_encodings_offsets_and_markers(shared: Shared) -> None:
+    path, _ = recording(shared, "timing/stamp-offset", 11)  # 21 ms stamped, 37 ms logged
+    before = sorted(path.parent.rglob("*"))
     result = CliRunner().invoke(app, ["extract", "--inspect", str(path)])
     assert result.exit_code == 0, result.stderr
     text = result.stdout
@@ -25,12 +27,12 @@ def test_inspect_reports_topics_encodings_offsets_and_markers(tmp_path: Path) ->
     assert "log times: median +37.0 ms (from +37.0 to +37.0), 3 of 3 colour images pair" in text
     assert "transforms: world -> camera_rgb_optical_frame" in text
     assert "markers: 1, 1 state(s), 0 step(s)" in text
-    assert not any(tmp_path.glob("out*"))
+    assert sorted(path.parent.rglob("*")) == before  # nothing written
 
 
-def test_inspect_sees_compressed_images_a_lens_and_tf(tmp_path: Path) -> None:
+def test_inspect_sees_compressed_images_a_lens_and_tf(shared: Shared) -> None:
     for key in ("encoding/jpeg", "lens/plumb-bob", "tf/tf-chain"):
-        path, _ = variation(key).write(tmp_path, 11)
+        path, _ = recording(shared, key, 11)
         with open_recording(path) as rec:
             text = "\n".join(report(inspect_recording(rec, ExtractConfig())))
         if key == "encoding/jpeg":
@@ -55,8 +57,8 @@ def test_inspect_says_why_markers_do_not_form_steps(tmp_path: Path) -> None:
     assert ins.steps.startswith("they do not form steps: ") and "'left/wave'" in ins.steps
 
 
-def test_inspect_writes_nothing_and_refuses_out(tmp_path: Path) -> None:
-    path, _ = variation("encoding/bgra8").write(tmp_path, 11)
+def test_inspect_writes_nothing_and_refuses_out(tmp_path: Path, shared: Shared) -> None:
+    path, _ = recording(shared, "encoding/bgra8", 11)
     result = CliRunner().invoke(
         app, ["extract", "--inspect", str(path), "--out", str(tmp_path / "o")]
     )
