@@ -1,17 +1,17 @@
 """Every shipped recording against its ground-truth sidecar."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-from tsreg_cli.extract import extract
+from tests.extract.shipped import SAMPLE_DATA, shipped_extraction
+from tests.shared import Shared
 from tsreg_cli.fileio import load_model
-from tsreg_cli.models.extract_config import ExtractConfig
 from tsreg_cli.models.recording import RecordingTruth
 from tsreg_cli.sample import SAMPLES
 
-SAMPLE_DATA = Path(__file__).resolve().parents[2] / "sample_data"
+# the tests extracting one recording go to one worker, which extracts it once (tests/shared.py)
+KNOT_TRAIN = pytest.mark.xdist_group("shipped/rope_knot/train.bag")
+STRAIGHTEN_TRAIN = pytest.mark.xdist_group("shipped/rope_straighten/train.bag")
 
 
 LOOP_FAILS = pytest.mark.xfail(
@@ -21,17 +21,19 @@ LOOP_FAILS = pytest.mark.xfail(
 )
 
 
+def _marks(name: str) -> tuple[pytest.MarkDecorator, ...]:
+    groups = {"rope_knot/train": (KNOT_TRAIN,), "rope_straighten/train": (STRAIGHTEN_TRAIN,)}
+    return (LOOP_FAILS,) if name == "rope_knot/test_loop" else groups.get(name, ())
+
+
 @pytest.mark.parametrize(
-    "name",
-    [pytest.param(f"{s.group}/{s.name}", marks=(LOOP_FAILS,) if s.name == "test_loop" else ())
-     for s in SAMPLES],
-)  # fmt: skip
-def test_nodes_match_ground_truth(name: str) -> None:
+    "name", [pytest.param(n, marks=_marks(n)) for n in (f"{s.group}/{s.name}" for s in SAMPLES)]
+)
+def test_nodes_match_ground_truth(shared: Shared, name: str) -> None:
     sample = next(s for s in SAMPLES if f"{s.group}/{s.name}" == name)
     folder = SAMPLE_DATA / sample.group
     truth = load_model(folder / f"{sample.name}.truth.json", RecordingTruth)
-    cfg = load_model(folder / "extract.yaml", ExtractConfig)
-    result = extract(folder / sample.filename, cfg)
+    result = shipped_extraction(shared, f"{sample.group}/{sample.filename}")
     assert len(result.states) == len(truth.states)
     for got, want in zip(result.states, truth.states, strict=True):
         a, b = np.array(got.nodes), np.array(want.nodes)
@@ -42,10 +44,9 @@ def test_nodes_match_ground_truth(name: str) -> None:
         assert got.pinned == want.pinned
 
 
-def test_demonstration_key_frames() -> None:
-    folder = SAMPLE_DATA / "rope_straighten"
-    cfg = load_model(folder / "extract.yaml", ExtractConfig)
-    demo = extract(folder / "train.bag", cfg).demonstration
+@STRAIGHTEN_TRAIN
+def test_demonstration_key_frames(shared: Shared) -> None:
+    demo = shipped_extraction(shared, "rope_straighten/train.bag").demonstration
     assert demo is not None and len(demo.steps) == 1
     keys = demo.steps[0].keyframes
     assert [k.label for k in keys] == ["approach", "grasp", "lift", "place", "release", "retreat"]
@@ -59,12 +60,11 @@ def test_demonstration_key_frames() -> None:
     assert place.position[1] == pytest.approx(0.27 - 0.55 * 0.99, abs=0.02)
 
 
-def test_knot_order_survives_the_crossings() -> None:
+@KNOT_TRAIN
+def test_knot_order_survives_the_crossings(shared: Shared) -> None:
     """Every knot state (up to 3 self-crossings, tracked in between) is in order."""
-    folder = SAMPLE_DATA / "rope_knot"
-    truth = load_model(folder / "train.truth.json", RecordingTruth)
-    cfg = load_model(folder / "extract.yaml", ExtractConfig)
-    result = extract(folder / "train.bag", cfg)
+    truth = load_model(SAMPLE_DATA / "rope_knot" / "train.truth.json", RecordingTruth)
+    result = shipped_extraction(shared, "rope_knot/train.bag")
     assert result.tracked_frames > 30
     for got, want in zip(result.states, truth.states, strict=True):
         a, b = np.array(got.nodes), np.array(want.nodes)

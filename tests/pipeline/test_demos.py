@@ -8,12 +8,12 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from tests.extract.shipped import shipped_extraction
+from tests.shared import Shared
 from tsreg_cli.cli import app
 from tsreg_cli.errors import PipelineError
-from tsreg_cli.extract import extract
 from tsreg_cli.fileio import load_model
 from tsreg_cli.models import NodeSet, RegistrationParams
-from tsreg_cli.models.extract_config import ExtractConfig
 from tsreg_cli.models.nodes import Demonstration
 from tsreg_cli.models.run import DemoSelection, RunSummary
 from tsreg_cli.pipeline import RunFolder
@@ -24,10 +24,10 @@ TRAINS = [SCENE / "train.bag", SCENE / "train_2.bag"]
 
 
 @pytest.fixture(scope="module")
-def extracted() -> tuple[list[Demonstration], dict[str, NodeSet]]:
-    config = load_model(SCENE / "extract.yaml", ExtractConfig)
-    demos = [extract(p, config).demonstration for p in TRAINS]
-    tests = {t: extract(SCENE / t, config).states[0] for t in ("test_1", "test_3")}
+def extracted(shared: Shared) -> tuple[list[Demonstration], dict[str, NodeSet]]:
+    demos = [shipped_extraction(shared, f"rope_straighten/{p.name}").demonstration for p in TRAINS]
+    tests = {t: shipped_extraction(shared, f"rope_straighten/{t}").states[0]
+             for t in ("test_1", "test_3")}  # fmt: skip
     return [d for d in demos if d is not None], tests
 
 

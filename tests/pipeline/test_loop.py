@@ -7,6 +7,8 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from tests.extract.shipped import shipped_extraction
+from tests.shared import Shared
 from tsreg_cli.cli import app
 from tsreg_cli.errors import PipelineError
 from tsreg_cli.fileio import load_model
@@ -59,17 +61,15 @@ def test_knot_test_recording_run_closed_and_open_loop(tmp_path: Path, loop: str)
         assert "open loop: step(s) 1 of 4" in result.stderr
 
 
-def test_the_closed_loop_states_extracted_against_the_recorded_ones() -> None:
+def test_the_closed_loop_states_extracted_against_the_recorded_ones(shared: Shared) -> None:
     """The extractor finds the playback's knot states, some numbered from the other end, except
     state 2, whose end lies along the loop within a centimetre (README: the closed loop)."""
     import numpy as np
 
-    from tsreg_cli.extract import extract
-    from tsreg_cli.models.extract_config import ExtractConfig
     from tsreg_cli.models.recording import RecordingTruth
 
     truth = load_model(SCENE / "test_loop.truth.json", RecordingTruth)
-    got = extract(SCENE / "test_loop.bag", load_model(SCENE / "extract.yaml", ExtractConfig))
+    got = shipped_extraction(shared, "rope_knot/test_loop.bag")
     errors = []
     for state, want in zip(got.states, truth.states, strict=True):
         a, b = np.asarray(state.nodes), np.asarray(want.nodes)
