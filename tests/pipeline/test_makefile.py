@@ -7,41 +7,31 @@ recording paths (summary.json records them); `tsreg run` also shows its progress
 import filecmp
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 from tests.pipeline.readme import fenced_blocks, section
+from tests.pipeline.runs import REPO, STRAIGHTEN_TEST_2, TEST, TRAIN, TSREG, straighten_test_2
+from tests.shared import Shared
 from tsreg_cli.fileio import MARKER, load_model
 from tsreg_cli.models.report import PlanManifest
 from tsreg_cli.models.run import RunSummary
 from tsreg_cli.pipeline import SPACE_ORDER, RunFolder, stage_names
 
-REPO = Path(__file__).resolve().parents[2]
-TSREG = Path(sys.executable).with_name("tsreg")
-TRAIN = "sample_data/rope_straighten/train.bag"
-TEST = "sample_data/rope_straighten/test_2.mcap"
 
-
-def build_both(root: Path) -> tuple[Path, Path, str]:
-    """The run folders of the Makefile and of `tsreg run`, and what `tsreg run` printed."""
+def build_both(root: Path, shared: Shared) -> tuple[Path, Path, str]:
+    """The run folders of the Makefile and of `tsreg run` (shared with test_run.py's report
+    test), and what `tsreg run` printed."""
     made = root / "make" / "rope_straighten" / "test_2"
     command = ["make", "-f", "pipelines.mk", f"OUT={root / 'make'}", f"TSREG={TSREG}"]
     # the tsreg executable stands for the setup stamp: the pipeline needs it to exist only
     command += [f"STAMP={TSREG}", str(RunFolder(made).summary)]
     make = subprocess.run(command, cwd=REPO, capture_output=True, text=True, check=False)
     assert make.returncode == 0, make.stdout + make.stderr
-    ran = root / "run"
-    run = subprocess.run(
-        [str(TSREG), "run", TRAIN, TEST, "--out", str(ran)],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    summary = load_model(RunFolder(ran).summary, RunSummary)
+    ran = straighten_test_2(shared)
+    summary = load_model(RunFolder(ran.out).summary, RunSummary)
     verdicts = [space.verdict for space in summary.spaces]
-    assert run.returncode == (0 if set(verdicts) == {"pass"} else 1), run.stderr
-    return made, ran, run.stderr
+    assert ran.exit_code == (0 if set(verdicts) == {"pass"} else 1), ran.stderr
+    return made, ran.out, ran.stderr
 
 
 def files(root: Path) -> set[Path]:
@@ -88,8 +78,9 @@ def assert_readme_shows(stderr: str, out: Path) -> None:
     assert shown[cut + 1 :] == printed[len(printed) - len(shown) + cut + 1 :]
 
 
-def test_make_builds_the_run_folder_tsreg_run_writes(tmp_path: Path) -> None:
-    made, ran, stderr = build_both(tmp_path)
+@STRAIGHTEN_TEST_2
+def test_make_builds_the_run_folder_tsreg_run_writes(tmp_path: Path, shared: Shared) -> None:
+    made, ran, stderr = build_both(tmp_path, shared)
     assert_complete_layout(ran)
     assert files(made) == files(ran)
     assert (ran / MARKER).is_file() and (made / "test" / MARKER).is_file()

@@ -13,6 +13,8 @@ import pytest
 from typer.testing import CliRunner
 
 from tests.goldens import assert_golden_text
+from tests.pipeline.runs import STRAIGHTEN_TEST_2, straighten_test_2
+from tests.shared import Shared
 from tsreg_cli.cli import app
 from tsreg_cli.fileio import load_model
 from tsreg_cli.models.cell import Cell
@@ -53,6 +55,20 @@ def run(
     )
     assert RunFolder(out).load_summary() == summary
     return {s.space: s for s in summary.spaces}
+
+
+WIDE = pytest.mark.xdist_group("run/cloth_unfold/test_wide")
+
+
+def shared_run(shared: Shared, scene: str, train: str, test: str) -> dict[str, SpaceSummary]:
+    """:func:`run` with the default parameters, once per test run for every test that reads it
+    (tests/shared.py); those tests are in one xdist_group."""
+
+    def make(folder: Path) -> None:
+        run(scene, train, test, folder / "run")
+
+    folder = shared.folder(f"run/{scene}/{train}/{test}", make)
+    return {s.space: s for s in RunFolder(folder / "run").load_summary().spaces}
 
 
 def assert_tangent_keeps_length(s: SpaceSummary) -> None:
@@ -153,9 +169,11 @@ def test_knotting_tangent_keeps_length_every_step(tmp_path: Path) -> None:
     assert_warp_recipe_writes_what_run_wrote(tmp_path / "run", "tangent", tmp_path / "warp")
 
 
-@pytest.mark.parametrize("test", ["test_narrow", "test_wide", "test_rotated.bag"])
-def test_unfolding_tangent_neither_stretches_nor_compresses(tmp_path: Path, test: str) -> None:
-    spaces = run("cloth_unfold", "train.mcap", test, tmp_path)
+@pytest.mark.parametrize(
+    "test", ["test_narrow", pytest.param("test_wide", marks=WIDE), "test_rotated.bag"]
+)
+def test_unfolding_tangent_neither_stretches_nor_compresses(shared: Shared, test: str) -> None:
+    spaces = shared_run(shared, "cloth_unfold", "train.mcap", test)
     assert_tangent_keeps_length_and_passes(spaces["tangent"])
 
 
@@ -175,20 +193,22 @@ def test_text_cartesian_misses_the_length_of_the_narrower_cloth(tmp_path: Path) 
     assert abs(cartesian["cartesian"].target_length_change) > Cell().tolerances.compression
 
 
-def test_authors_cartesian_over_stretches_the_wider_cloth(tmp_path: Path) -> None:
+@WIDE
+def test_authors_cartesian_over_stretches_the_wider_cloth(shared: Shared) -> None:
     # the paper's Fig. 7(b): normalised, f rescales the training edge by the folded edges' sizes
-    cartesian = run("cloth_unfold", "train.mcap", "test_wide", tmp_path)["cartesian"]
+    cartesian = shared_run(shared, "cloth_unfold", "train.mcap", "test_wide")["cartesian"]
     assert cartesian.verdict == "fail"
     assert cartesian.max_stretch > Cell().tolerances.stretch
     assert cartesian.target_length_change > Cell().tolerances.stretch
 
 
-def test_report_tables_on_the_sample_straightening(tmp_path: Path) -> None:
-    out = tmp_path / "rope_straighten" / "test_2"
-    run("rope_straighten", "train.bag", "test_2.mcap", out)
+@STRAIGHTEN_TEST_2
+def test_report_tables_on_the_sample_straightening(tmp_path: Path, shared: Shared) -> None:
+    """On `tsreg run`'s folder of test_2 (run from the repository's root: it records the
+    recordings as sample_data/...), which test_makefile.py compares with pipelines.mk's."""
+    out = straighten_test_2(shared).out
     result = CliRunner().invoke(
         app, ["report", str(out), "--no-figures", "--out", str(tmp_path / "REPORT.md")]
     )
     assert result.exit_code == 0, result.stderr
-    text = (tmp_path / "REPORT.md").read_text().replace(str(SAMPLE), "sample_data")
-    assert_golden_text("pipeline/straighten_test_2.REPORT.md", text)
+    assert_golden_text("pipeline/straighten_test_2.REPORT.md", (tmp_path / "REPORT.md").read_text())
