@@ -60,15 +60,19 @@ def run(
 WIDE = pytest.mark.xdist_group("run/cloth_unfold/test_wide")
 
 
-def shared_run(shared: Shared, scene: str, train: str, test: str) -> dict[str, SpaceSummary]:
-    """:func:`run` with the default parameters, once per test run for every test that reads it
-    (tests/shared.py); those tests are in one xdist_group."""
+def shared_run_folder(shared: Shared, scene: str, train: str, test: str) -> RunFolder:
+    """The run folder of :func:`run` with the default parameters, made once per test run for
+    every test that reads it (tests/shared.py); those tests are in one xdist_group."""
 
     def make(folder: Path) -> None:
         run(scene, train, test, folder / "run")
 
-    folder = shared.folder(f"run/{scene}/{train}/{test}", make)
-    return {s.space: s for s in RunFolder(folder / "run").load_summary().spaces}
+    return RunFolder(shared.folder(f"run/{scene}/{train}/{test}", make) / "run")
+
+
+def shared_run(shared: Shared, scene: str, train: str, test: str) -> dict[str, SpaceSummary]:
+    """The spaces' summaries of :func:`shared_run_folder`."""
+    return {s.space: s for s in shared_run_folder(shared, scene, train, test).load_summary().spaces}
 
 
 def assert_tangent_keeps_length(s: SpaceSummary) -> None:
@@ -178,7 +182,8 @@ def test_unfolding_tangent_neither_stretches_nor_compresses(shared: Shared, test
     if test == "test_narrow":
         # the narrower cloth's corners end near each other: the forearms' capsules come within
         # the cell's 50 mm, their collision meshes do not
-        report = load_model(RunFolder(tmp_path).space("tangent").report, PlaybackReport)
+        folder = shared_run_folder(shared, "cloth_unfold", "train.mcap", test)
+        report = load_model(folder.space("tangent").report, PlaybackReport)
         assert report.arm_clearance is not None
         assert report.arm_clearance.distance >= Cell().clearances.arms
 
