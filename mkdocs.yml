@@ -54,6 +54,7 @@ nav:
   - Benchmarks: benchmarks.md
   - Measured results:
       - The experiments: results/experiments.md
+      - Cloth folding: results/fold.md
       - Extraction accuracy: results/extraction.md
       - Benchmarks: results/benchmarks.md
       - The bend study: bend_study.md

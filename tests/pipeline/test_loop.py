@@ -8,6 +8,7 @@ import pytest
 from typer.testing import CliRunner
 
 from tests.extract.shipped import shipped_extraction
+from tests.results.pages import assert_on_results_pages
 from tests.shared import Shared
 from tsreg_cli.cli import app
 from tsreg_cli.errors import RecordingError
@@ -46,6 +47,7 @@ def test_knot_test_recording_run_closed_and_open_loop(tmp_path: Path, loop: str)
     summary = load_model(folder.summary, RunSummary)
     failed = any(s.verdict == "fail" for s in summary.spaces)
     assert result.exit_code == (1 if failed else 0), result.stderr
+    assert_on_results_pages(out)
     states = folder.test_states()
     assert len(states) == 4  # the rope before each of the 4 steps
     warp = load_model(folder.space("tangent").warp, Warp)
@@ -66,10 +68,14 @@ def test_the_closed_loop_states_extracted_against_the_recorded_ones(shared: Shar
     state 2, whose end lies along the loop within a centimetre (README: the closed loop)."""
     import numpy as np
 
+    from benchmarks.extract_accuracy import shipped_line, shipped_row
+    from tests.results.pages import assert_on_extraction_page
     from tsreg_cli.models.recording import RecordingTruth
 
     truth = load_model(SCENE / "test_loop.truth.json", RecordingTruth)
     got = shipped_extraction(shared, "rope_knot/test_loop.bag")
+    row = shipped_row("rope_knot", "test_loop", got.states, truth.states, loop=True)
+    assert_on_extraction_page(shipped_line(row), "python benchmarks/extract_accuracy.py")
     errors = []
     for state, want in zip(got.states, truth.states, strict=True):
         a, b = np.asarray(state.nodes), np.asarray(want.nodes)

@@ -14,6 +14,7 @@ from typer.testing import CliRunner
 
 from tests.goldens import assert_golden_text
 from tests.pipeline.runs import STRAIGHTEN_TEST_2, straighten_test_2
+from tests.results.pages import assert_on_results_pages
 from tests.shared import Shared
 from tsreg_cli.cli import app
 from tsreg_cli.fileio import load_model
@@ -54,6 +55,7 @@ def run(
         on_stage=on_stage,
     )
     assert RunFolder(out).load_summary() == summary
+    assert_on_results_pages(out)  # docs/results/ says what this run measured
     return {s.space: s for s in summary.spaces}
 
 
