@@ -13,7 +13,9 @@ import pytest
 from typer.testing import CliRunner
 
 from tests.goldens import assert_golden_text
+from tests.pipeline.runs import STRAIGHTEN_TEST_2, straighten_test_2
 from tests.results.pages import assert_on_results_pages
+from tests.shared import Shared
 from tsreg_cli.cli import app
 from tsreg_cli.fileio import load_model
 from tsreg_cli.models.cell import Cell
@@ -55,6 +57,24 @@ def run(
     assert RunFolder(out).load_summary() == summary
     assert_on_results_pages(out)  # docs/results/ says what this run measured
     return {s.space: s for s in summary.spaces}
+
+
+WIDE = pytest.mark.xdist_group("run/cloth_unfold/test_wide")
+
+
+def shared_run_folder(shared: Shared, scene: str, train: str, test: str) -> RunFolder:
+    """The run folder of :func:`run` with the default parameters, made once per test run for
+    every test that reads it (tests/shared.py); those tests are in one xdist_group."""
+
+    def make(folder: Path) -> None:
+        run(scene, train, test, folder / "run")
+
+    return RunFolder(shared.folder(f"run/{scene}/{train}/{test}", make) / "run")
+
+
+def shared_run(shared: Shared, scene: str, train: str, test: str) -> dict[str, SpaceSummary]:
+    """The spaces' summaries of :func:`shared_run_folder`."""
+    return {s.space: s for s in shared_run_folder(shared, scene, train, test).load_summary().spaces}
 
 
 def assert_tangent_keeps_length(s: SpaceSummary) -> None:
@@ -155,14 +175,17 @@ def test_knotting_tangent_keeps_length_every_step(tmp_path: Path) -> None:
     assert_warp_recipe_writes_what_run_wrote(tmp_path / "run", "tangent", tmp_path / "warp")
 
 
-@pytest.mark.parametrize("test", ["test_narrow", "test_wide", "test_rotated.bag"])
-def test_unfolding_tangent_neither_stretches_nor_compresses(tmp_path: Path, test: str) -> None:
-    spaces = run("cloth_unfold", "train.mcap", test, tmp_path)
+@pytest.mark.parametrize(
+    "test", ["test_narrow", pytest.param("test_wide", marks=WIDE), "test_rotated.bag"]
+)
+def test_unfolding_tangent_neither_stretches_nor_compresses(shared: Shared, test: str) -> None:
+    spaces = shared_run(shared, "cloth_unfold", "train.mcap", test)
     assert_tangent_keeps_length_and_passes(spaces["tangent"])
     if test == "test_narrow":
         # the narrower cloth's corners end near each other: the forearms' capsules come within
         # the cell's 50 mm, their collision meshes do not
-        report = load_model(RunFolder(tmp_path).space("tangent").report, PlaybackReport)
+        folder = shared_run_folder(shared, "cloth_unfold", "train.mcap", test)
+        report = load_model(folder.space("tangent").report, PlaybackReport)
         assert report.arm_clearance is not None
         assert report.arm_clearance.distance >= Cell().clearances.arms
 
@@ -183,20 +206,22 @@ def test_text_cartesian_misses_the_length_of_the_narrower_cloth(tmp_path: Path) 
     assert abs(cartesian["cartesian"].target_length_change) > Cell().tolerances.compression
 
 
-def test_authors_cartesian_over_stretches_the_wider_cloth(tmp_path: Path) -> None:
+@WIDE
+def test_authors_cartesian_over_stretches_the_wider_cloth(shared: Shared) -> None:
     # the paper's Fig. 7(b): normalised, f rescales the training edge by the folded edges' sizes
-    cartesian = run("cloth_unfold", "train.mcap", "test_wide", tmp_path)["cartesian"]
+    cartesian = shared_run(shared, "cloth_unfold", "train.mcap", "test_wide")["cartesian"]
     assert cartesian.verdict == "fail"
     assert cartesian.max_stretch > Cell().tolerances.stretch
     assert cartesian.target_length_change > Cell().tolerances.stretch
 
 
-def test_report_tables_on_the_sample_straightening(tmp_path: Path) -> None:
-    out = tmp_path / "rope_straighten" / "test_2"
-    run("rope_straighten", "train.bag", "test_2.mcap", out)
+@STRAIGHTEN_TEST_2
+def test_report_tables_on_the_sample_straightening(tmp_path: Path, shared: Shared) -> None:
+    """On `tsreg run`'s folder of test_2 (run from the repository's root: it records the
+    recordings as sample_data/...), which test_makefile.py compares with pipelines.mk's."""
+    out = straighten_test_2(shared).out
     result = CliRunner().invoke(
         app, ["report", str(out), "--no-figures", "--out", str(tmp_path / "REPORT.md")]
     )
     assert result.exit_code == 0, result.stderr
-    text = (tmp_path / "REPORT.md").read_text().replace(str(SAMPLE), "sample_data")
-    assert_golden_text("pipeline/straighten_test_2.REPORT.md", text)
+    assert_golden_text("pipeline/straighten_test_2.REPORT.md", (tmp_path / "REPORT.md").read_text())
